@@ -1,0 +1,35 @@
+#ifndef DOORNAV_APP_COMMAND_H_
+#define DOORNAV_APP_COMMAND_H_
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace doornav::app {
+
+// Each subcommand registers itself on the top-level app and, when it is the
+// one chosen, sets `run` to the work to do after parsing. `run` returns the
+// exit code; InputError thrown from it becomes exit code 2.
+using Runner = std::function<int()>;
+
+void AddSimulateCommand(CLI::App* app, Runner* run);
+void AddRenderCommand(CLI::App* app, Runner* run);
+void AddMapCommand(CLI::App* app, Runner* run);
+void AddLocalizeCommand(CLI::App* app, Runner* run);
+void AddPlanCommand(CLI::App* app, Runner* run);
+void AddNavigateCommand(CLI::App* app, Runner* run);
+void AddExperimentCommand(CLI::App* app, Runner* run);
+void AddServeCommand(CLI::App* app, Runner* run);
+void AddCheckCommand(CLI::App* app, Runner* run);
+
+// Writes a report atomically to `path` (no-op for an empty path).
+void WriteJsonReport(const std::string& path, const nlohmann::json& report);
+
+// A subcommand that exists in the command line but is not built yet.
+CLI::App* AddPendingCommand(CLI::App* app, Runner* run, const std::string& name,
+                            const std::string& description, const std::string& issue);
+
+}  // namespace doornav::app
+
+#endif  // DOORNAV_APP_COMMAND_H_

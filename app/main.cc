@@ -1,0 +1,73 @@
+// The doornav command line (DESIGN.md "Command line").
+
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <map>
+
+#include "app/command.h"
+#include "core/error.h"
+#include "core/file_util.h"
+
+namespace doornav::app {
+
+void WriteJsonReport(const std::string& path, const nlohmann::json& report) {
+  if (path.empty()) return;
+  WriteFileAtomic(path, report.dump(2) + "\n");
+}
+
+CLI::App* AddPendingCommand(CLI::App* app, Runner* run, const std::string& name,
+                            const std::string& description, const std::string& issue) {
+  CLI::App* sub = app->add_subcommand(name, description + " [not built yet]");
+  sub->allow_extras();
+  sub->callback([run, name, issue] {
+    *run = [name, issue] {
+      std::fprintf(stderr, "doornav %s: not built yet (%s)\n", name.c_str(), issue.c_str());
+      return 1;
+    };
+  });
+  return sub;
+}
+
+}  // namespace doornav::app
+
+int main(int argc, char** argv) {
+  using namespace doornav::app;
+  CLI::App app{"doornav: door-aware indoor navigation (mapping, localization, planning)"};
+  app.require_subcommand(1);
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical or off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+
+  Runner run;
+  AddSimulateCommand(&app, &run);
+  AddRenderCommand(&app, &run);
+  AddMapCommand(&app, &run);
+  AddLocalizeCommand(&app, &run);
+  AddPlanCommand(&app, &run);
+  AddNavigateCommand(&app, &run);
+  AddExperimentCommand(&app, &run);
+  AddServeCommand(&app, &run);
+  AddCheckCommand(&app, &run);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    // Help and version are successes; every other parse error is bad input.
+    return code == 0 ? 0 : 2;
+  }
+  spdlog::set_level(spdlog::level::from_str(log_level));
+  spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
+  try {
+    return run ? run() : 1;
+  } catch (const doornav::InputError& e) {
+    std::fprintf(stderr, "doornav: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "doornav: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,34 @@
+// Subcommands whose modules have not landed yet. Each moves to its own file
+// when its module is built.
+
+#include "app/command.h"
+
+namespace doornav::app {
+
+void AddSimulateCommand(CLI::App* app, Runner* run) {
+  AddPendingCommand(app, run, "simulate", "Simulate a scenario and write a run log", "issue 3");
+}
+void AddRenderCommand(CLI::App* app, Runner* run) {
+  AddPendingCommand(app, run, "render", "Render a scenario or door map to PNG", "issue 3");
+}
+void AddMapCommand(CLI::App* app, Runner* run) {
+  AddPendingCommand(app, run, "map", "Build a door map from a run log", "issue 4");
+}
+void AddLocalizeCommand(CLI::App* app, Runner* run) {
+  AddPendingCommand(app, run, "localize", "Run MCL or the door-aware filter on a scenario",
+                    "issues 5 and 6");
+}
+void AddPlanCommand(CLI::App* app, Runner* run) {
+  AddPendingCommand(app, run, "plan", "Plan a path with door states", "issue 7");
+}
+void AddNavigateCommand(CLI::App* app, Runner* run) {
+  AddPendingCommand(app, run, "navigate", "Drive a scenario closed loop", "issue 7");
+}
+void AddExperimentCommand(CLI::App* app, Runner* run) {
+  AddPendingCommand(app, run, "experiment", "Rerun the paper's experiments", "issue 10");
+}
+void AddServeCommand(CLI::App* app, Runner* run) {
+  AddPendingCommand(app, run, "serve", "Serve the HTTP API and web viewer", "issue 8");
+}
+
+}  // namespace doornav::app

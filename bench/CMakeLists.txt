@@ -1,0 +1,1 @@
+# Benchmarks are added by the modules that need them.

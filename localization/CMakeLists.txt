@@ -1,0 +1,3 @@
+add_library(doornav_localization module.cc)
+target_include_directories(doornav_localization PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(doornav_localization PUBLIC doornav_core)

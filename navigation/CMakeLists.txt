@@ -1,0 +1,3 @@
+add_library(doornav_navigation module.cc)
+target_include_directories(doornav_navigation PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(doornav_navigation PUBLIC doornav_core)

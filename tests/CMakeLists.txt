@@ -1,0 +1,26 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Paths the tests read: the repo (for maps/ and tests/data/) and the shared
+# public data beside the checkout (tests using it skip when it is absent).
+set(DOORNAV_TEST_DEFINES
+  DOORNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  DOORNAV_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+  DOORNAV_BINARY="$<TARGET_FILE:doornav>")
+
+function(doornav_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE ${DOORNAV_TEST_DEFINES})
+  add_dependencies(${name} doornav)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+doornav_test(core_test
+  SOURCES core/pose2_test.cc core/geometry_test.cc core/laser_scan_test.cc
+          core/occupancy_grid_test.cc core/door_test.cc core/ros_map_test.cc
+          core/scenario_test.cc core/run_log_test.cc core/carmen_log_test.cc
+  LIBS doornav_core doornav_opencv ZLIB::ZLIB)
+doornav_test(cli_test SOURCES app/cli_test.cc LIBS doornav_core)

@@ -1,0 +1,66 @@
+// Runs the real `doornav` binary and checks its exit codes and messages.
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "tests/test_util.h"
+
+namespace doornav {
+namespace {
+
+using testing::RunDoornav;
+
+int CountLines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+TEST(CliTest, HelpListsEveryDesignCommand) {
+  const auto r = RunDoornav("--help");
+  EXPECT_EQ(r.code, 0);
+  for (const char* cmd : {"simulate", "render", "map", "localize", "plan", "navigate",
+                          "experiment", "serve", "check"}) {
+    EXPECT_NE(r.out.find(std::string("  ") + cmd), std::string::npos) << cmd;
+  }
+  EXPECT_NE(r.out.find("--log-level"), std::string::npos);
+}
+
+TEST(CliTest, NoCommandIsBadInput) { EXPECT_EQ(RunDoornav("").code, 2); }
+
+TEST(CliTest, UnknownOptionIsBadInput) { EXPECT_EQ(RunDoornav("check --no-such-flag x").code, 2); }
+
+using CliFilesTest = testing::TempDirTest;
+
+TEST_F(CliFilesTest, MalformedYamlPrintsOneLineAndExits2) {
+  const std::string yaml = Write("bad.yaml", "image: m.pgm\nresolution: -1\norigin: [0, 0, 0]\n");
+  const auto r = RunDoornav("check " + yaml);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(CountLines(r.out), 1) << r.out;
+  EXPECT_EQ(r.out, "doornav: " + yaml + ": key 'resolution' must be a positive number\n");
+}
+
+TEST_F(CliFilesTest, MalformedPgmPrintsOneLineAndExits2) {
+  const std::string pgm = Write("m.pgm", "P5\n50 50\n255\nxx");
+  const std::string yaml = Write("m.yaml", "image: m.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n");
+  const auto r = RunDoornav("check " + yaml);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.out, "doornav: " + pgm + ": bad PGM: truncated: 2 of 2500 pixels\n");
+}
+
+TEST_F(CliFilesTest, MalformedScenarioPrintsOneLineAndExits2) {
+  const std::string s = Write("x.scenario.json", R"({"map": "m.yaml", "robot": {"start": [0, 0]}, "route": [[1, 1]]})");
+  const auto r = RunDoornav("check " + s);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.out, "doornav: " + s + ": robot.start: must be [x, y, theta]\n");
+}
+
+TEST_F(CliFilesTest, GoodMapIsDescribed) {
+  const auto r = RunDoornav(std::string("check ") + DOORNAV_SOURCE_DIR + "/tests/data/tiny_map.yaml");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("ROS map 4x3 cells at 0.100 m (trinary)"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace doornav
