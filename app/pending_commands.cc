@@ -5,12 +5,6 @@
 
 namespace doornav::app {
 
-void AddSimulateCommand(CLI::App* app, Runner* run) {
-  AddPendingCommand(app, run, "simulate", "Simulate a scenario and write a run log", "issue 3");
-}
-void AddRenderCommand(CLI::App* app, Runner* run) {
-  AddPendingCommand(app, run, "render", "Render a scenario or door map to PNG", "issue 3");
-}
 void AddMapCommand(CLI::App* app, Runner* run) {
   AddPendingCommand(app, run, "map", "Build a door map from a run log", "issue 4");
 }

@@ -1,1 +1,10 @@
-# Benchmarks are added by the modules that need them.
+find_package(benchmark REQUIRED)
+
+function(doornav_benchmark name)
+  cmake_parse_arguments(B "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${B_SOURCES})
+  target_link_libraries(${name} PRIVATE ${B_LIBS} benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE DOORNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()
+
+doornav_benchmark(sim_benchmark SOURCES sim_benchmark.cc LIBS doornav_sim)

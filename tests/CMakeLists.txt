@@ -24,3 +24,5 @@ doornav_test(core_test
           core/scenario_test.cc core/run_log_test.cc core/carmen_log_test.cc
   LIBS doornav_core doornav_opencv ZLIB::ZLIB)
 doornav_test(cli_test SOURCES app/cli_test.cc LIBS doornav_core)
+doornav_test(sim_test SOURCES sim/laser_sim_test.cc sim/simulator_test.cc
+  LIBS doornav_sim doornav_opencv)

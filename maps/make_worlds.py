@@ -1,0 +1,252 @@
+#!/usr/bin/env python3
+"""Generates doornav's shipped worlds: ROS maps (YAML + P5 PGM) and scenarios.
+
+The maps hold static structure only: walls, door frames and hinges, furniture.
+Door leaves are not in the maps; they live in the scenarios as parametrised doors.
+Run from anywhere: `python3 maps/make_worlds.py` rewrites the files in maps/.
+Only the Python standard library is used.
+"""
+
+import json
+import math
+import os
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+RES = 0.05
+FREE, OCC, UNKNOWN = 254, 0, 205
+WALL = 0.1          # wall thickness (m)
+LEAF_OFFSET = 0.02  # a closed leaf's centre line sits this far inside the wall,
+                    # so its face is flush with the wall face
+HALF_PI = math.pi / 2
+FULL = 1.75         # opening range limit (rad, about 100 deg)
+
+
+class Grid:
+    def __init__(self, x0, y0, x1, y1):
+        self.x0, self.y0 = x0, y0
+        self.w = int(round((x1 - x0) / RES))
+        self.h = int(round((y1 - y0) / RES))
+        self.cells = [[UNKNOWN] * self.w for _ in range(self.h)]  # row 0 = min y
+
+    def rect(self, xa, ya, xb, yb, value):
+        """Sets every cell whose centre lies inside [xa, xb] x [ya, yb]."""
+        for j in range(self.h):
+            cy = self.y0 + (j + 0.5) * RES
+            if not (min(ya, yb) < cy < max(ya, yb)):
+                continue
+            row = self.cells[j]
+            for i in range(self.w):
+                cx = self.x0 + (i + 0.5) * RES
+                if min(xa, xb) < cx < max(xa, xb):
+                    row[i] = value
+
+    def save(self, name):
+        pgm = os.path.join(HERE, name + ".pgm")
+        with open(pgm + ".tmp", "wb") as f:
+            f.write(b"P5\n%d %d\n255\n" % (self.w, self.h))
+            for j in reversed(range(self.h)):  # image row 0 is the top (max y)
+                f.write(bytes(self.cells[j]))
+        os.replace(pgm + ".tmp", pgm)
+        yaml = os.path.join(HERE, name + ".yaml")
+        with open(yaml + ".tmp", "w") as f:
+            f.write("image: %s.pgm\nmode: trinary\nresolution: %.2f\n"
+                    "origin: [%.2f, %.2f, 0.0]\nnegate: 0\n"
+                    "occupied_thresh: 0.65\nfree_thresh: 0.196\n"
+                    % (name, RES, self.x0, self.y0))
+        os.replace(yaml + ".tmp", yaml)
+
+
+def door(id_, hinge, length, closed_heading, rng):
+    return {"id": id_, "hinge": [round(hinge[0], 3), round(hinge[1], 3)],
+            "length": length, "closed_heading": round(closed_heading, 6),
+            "opening_range": [round(rng[0], 4), round(rng[1], 4)]}
+
+
+def wall_door(id_, wall_y, side, x_hinge, length, hinge_at, swing):
+    """A door in a horizontal wall whose corridor-side face is at wall_y.
+
+    side: +1 when the wall lies above the corridor (its face looks down, -y),
+          -1 when below. hinge_at: "left" (leaf points +x when closed) or
+          "right". swing: "room" (away from the corridor) or "corridor".
+    Returns (door dict, (gap_x0, gap_x1)).
+    """
+    y = wall_y + side * LEAF_OFFSET
+    heading = 0.0 if hinge_at == "left" else math.pi
+    # Which rotation sense moves the leaf toward +y?
+    toward_plus_y = +1 if hinge_at == "left" else -1
+    toward_room = toward_plus_y * side          # the room lies on the wall's side
+    sense = toward_room if swing == "room" else -toward_room
+    rng = [0.0, FULL] if sense > 0 else [-FULL, 0.0]
+    gap = (x_hinge, x_hinge + length) if hinge_at == "left" else (x_hinge - length, x_hinge)
+    return door(id_, (x_hinge, y), length, heading, rng), gap
+
+
+def open_angle(d, fraction):
+    """An angle at `fraction` of the way to fully open (signed like the range)."""
+    lo, hi = d["opening_range"]
+    full = hi if abs(hi) >= abs(lo) else lo
+    return round(fraction * full, 4)
+
+
+def write_json(name, obj):
+    path = os.path.join(HERE, name)
+    text = json.dumps(obj, indent=2)
+    with open(path + ".tmp", "w") as f:
+        f.write(text + "\n")
+    os.replace(path + ".tmp", path)
+
+
+def laser():
+    return {"fov": 4.712389, "beams": 541, "max_range": 30.0, "sigma": 0.01,
+            "short_rate": 0.0, "dropout_rate": 0.0, "rate_hz": 10, "mount": [0.2, 0.0, 0.0]}
+
+
+# --------------------------------------------------------------------------
+# corridor: the paper's Fig. 1 / Fig. 4 corridor, 30 m x 2 m, rooms both sides.
+# --------------------------------------------------------------------------
+def corridor():
+    g = Grid(-1.0, -5.0, 31.0, 7.0)
+    L, W = 30.0, 2.0
+    south_rooms = [0.0, 5.5, 11.0, 16.5, 22.0, 30.0]
+    north_rooms = [0.0, 8.0, 13.0, 18.5, 24.0, 30.0]
+    # Free space: corridor and rooms.
+    g.rect(0, 0, L, W, FREE)
+    g.rect(0, -4.1, L, -WALL, FREE)
+    g.rect(0, W + WALL, L, 6.1, FREE)
+    # Outer walls.
+    g.rect(-WALL, -4.2, 0, 6.2, OCC)
+    g.rect(L, -4.2, L + WALL, 6.2, OCC)
+    g.rect(-WALL, -4.2, L + WALL, -4.1, OCC)
+    g.rect(-WALL, 6.1, L + WALL, 6.2, OCC)
+    # Corridor walls.
+    g.rect(0, -WALL, L, 0, OCC)
+    g.rect(0, W, L, W + WALL, OCC)
+    # Partition walls between rooms.
+    for x in south_rooms[1:-1]:
+        g.rect(x - WALL / 2, -4.1, x + WALL / 2, -WALL, OCC)
+    for x in north_rooms[1:-1]:
+        g.rect(x - WALL / 2, W + WALL, x + WALL / 2, 6.1, OCC)
+    # Furniture, so the rooms differ: desks and cabinets.
+    furniture = [(1.0, -3.9, 2.6, -3.1), (6.5, -1.6, 7.3, -0.8), (9.5, -3.9, 10.7, -3.3),
+                 (12.0, -3.0, 13.2, -2.2), (17.5, -3.9, 18.1, -2.4), (23.0, -2.0, 24.4, -1.4),
+                 (28.5, -3.9, 29.8, -3.2), (1.0, 5.0, 2.2, 5.9), (9.0, 4.5, 10.0, 5.8),
+                 (14.0, 3.0, 14.6, 4.5), (20.0, 5.2, 22.5, 5.9), (25.0, 3.2, 25.8, 4.0),
+                 (29.0, 4.8, 29.8, 5.9)]
+    for r in furniture:
+        g.rect(*r, OCC)
+    # Doors: (id, wall, x_hinge, length, hinge end, swing).
+    spec = [("d1", "south", 3.0, 0.9, "left", "room"),
+            ("d2", "north", 5.5, 0.9, "left", "room"),
+            ("d3", "south", 8.9, 0.9, "right", "room"),
+            ("d4", "north", 11.4, 0.9, "right", "room"),
+            ("d5", "south", 13.0, 1.0, "left", "room"),
+            ("d6", "north", 15.5, 1.0, "left", "room"),
+            # The two nearly opposing doors: they swing into the corridor and,
+            # when open, force the robot into two tight curves (paper Sec. V-B).
+            ("d7", "south", 19.0, 0.8, "left", "corridor"),
+            ("d8", "north", 20.8, 0.8, "right", "corridor"),
+            ("d9", "south", 25.9, 0.9, "right", "room"),
+            ("d10", "north", 27.0, 0.9, "left", "room")]
+    doors = []
+    for id_, wall, xh, length, hinge_at, swing in spec:
+        wall_y, side = (0.0, -1) if wall == "south" else (W, +1)
+        d, (gx0, gx1) = wall_door(id_, wall_y, side, xh, length, hinge_at, swing)
+        ya, yb = (-WALL, 0.0) if wall == "south" else (W, W + WALL)
+        g.rect(gx0, ya, gx1, yb, FREE)  # the doorway: free in the static map
+        doors.append(d)
+    g.save("corridor")
+    return doors
+
+
+def corridor_scenarios(doors):
+    base = {"map": "corridor.yaml", "robot": {"start": [1.0, 1.0, 0.0], "radius": 0.3,
+                                              "speed": 0.5},
+            "laser": laser(), "odometry_noise": [0.05, 0.01, 0.05, 0.01], "seed": 1}
+    straight = [[29.0, 1.0]]
+    # Around the open d7 (south, x = 19.0) and d8 (north, x = 20.8).
+    weave = [[17.2, 1.0], [19.0, 1.5], [20.8, 0.5], [22.6, 1.0], [29.0, 1.0]]
+
+    def with_angles(name, angles, route, doc):
+        s = dict(base)
+        s["name"] = name
+        s["description"] = doc
+        s["doors"] = [dict(d, angle=angles[d["id"]]) for d in doors]
+        s["route"] = route
+        write_json(name + ".scenario.json", s)
+
+    with_angles("corridor-closed", {d["id"]: 0.0 for d in doors}, straight,
+                "Fig. 5: every door closed; the robot drives the corridor once.")
+    with_angles("corridor-open", {d["id"]: open_angle(d, 0.9) for d in doors}, weave,
+                "Fig. 6: every door open (90 % of its range, about 90 deg); d7 and d8 "
+                "swing into the corridor and force two tight curves.")
+    partial = [0.35, 0.7, 1.05, 0.5, 0.9, 0.6, 1.0, 1.0, 0.45, 0.8]  # 20-60 deg
+    with_angles("corridor-partial",
+                {d["id"]: round(math.copysign(a, sum(d["opening_range"])), 4)
+                 for d, a in zip(doors, partial)}, weave,
+                "Fig. 7: doors partially open, between 20 and 60 deg.")
+
+    # Sec. V-A mapping run: back and forth, doors change between the passes
+    # (while the robot turns at the far end), two people walk the corridor.
+    pass_a = {"d1": 0.0, "d2": 1.2, "d3": 0.6, "d4": 0.0, "d5": 0.0, "d6": 1.5,
+              "d7": 0.0, "d8": 0.5, "d9": 1.4, "d10": 0.0}
+    pass_b = {"d1": -1.3, "d2": 0.0, "d3": 1.5, "d4": -0.9, "d5": 0.0, "d6": 0.4,
+              "d7": 0.6, "d8": 0.0, "d9": 0.0, "d10": 1.1}
+    s = dict(base)
+    s["name"] = "corridor-mapping"
+    s["description"] = ("Sec. V-A: drive the corridor and back; the doors change state "
+                        "between the passes (d5 never moves, so it cannot be detected); "
+                        "two people walk in the corridor.")
+    s["doors"] = []
+    for d in doors:
+        a, b = pass_a[d["id"]], pass_b[d["id"]]
+        sign = 1 if sum(d["opening_range"]) > 0 else -1
+        a, b = sign * abs(a), sign * abs(b)
+        s["doors"].append(dict(d, angle=a, schedule=[[0.0, a], [60.0, b]]))
+    s["route"] = [[29.0, 1.0], [1.0, 1.0]]
+    s["people"] = [{"radius": 0.25, "speed": 0.7, "path": [[2.0, 0.35], [17.5, 0.35]]},
+                   {"radius": 0.25, "speed": 0.5, "path": [[28.5, 1.68], [22.5, 1.68]]}]
+    s["seed"] = 3
+    write_json("corridor-mapping.scenario.json", s)
+
+
+# --------------------------------------------------------------------------
+# room-two-doors: the Fig. 11 world.
+# --------------------------------------------------------------------------
+def room_two_doors():
+    g = Grid(-1.0, -1.0, 17.0, 10.0)
+    W = 2.0
+    g.rect(0, 0, 16, W, FREE)                 # corridor
+    g.rect(1.0, W + WALL, 15.0, 8.0, FREE)    # the room
+    g.rect(-WALL, -WALL, 16 + WALL, 0, OCC)   # south wall
+    g.rect(-WALL, -WALL, 0, W + WALL, OCC)    # west end
+    g.rect(16, -WALL, 16 + WALL, W + WALL, OCC)
+    g.rect(-WALL, W, 16 + WALL, W + WALL, OCC)  # corridor / room wall
+    g.rect(1.0 - WALL, W, 1.0, 8.0 + WALL, OCC)
+    g.rect(15.0, W, 15.0 + WALL, 8.0 + WALL, OCC)
+    g.rect(1.0 - WALL, 8.0, 15.0 + WALL, 8.0 + WALL, OCC)
+    for r in [(2.0, 6.5, 4.0, 7.5), (6.0, 4.0, 8.5, 5.0), (12.5, 6.8, 14.5, 7.9),
+              (1.0, 3.5, 1.6, 5.5)]:
+        g.rect(*r, OCC)
+    left, gl = wall_door("left", W, +1, 3.5, 0.9, "left", "room")
+    right, gr = wall_door("right", W, +1, 12.4, 0.9, "right", "room")
+    for gx0, gx1 in (gl, gr):
+        g.rect(gx0, W, gx1, W + WALL, FREE)
+    g.save("room-two-doors")
+    s = {"name": "room-two-doors",
+         "description": ("Fig. 11: a room reachable through two doors, the left open and "
+                         "the right closed. The robot starts in the corridor; subgoal 1 is "
+                         "inside the room, goal 2 at the corridor's west end. Ignoring door "
+                         "states sends the robot to the closed right door."),
+         "map": "room-two-doors.yaml",
+         "doors": [dict(left, angle=open_angle(left, 0.85)), dict(right, angle=0.0)],
+         "robot": {"start": [14.5, 1.0, math.pi], "radius": 0.3, "speed": 0.5},
+         "goals": [[11.0, 5.5, HALF_PI], [1.0, 1.0, math.pi]],
+         "laser": laser(), "odometry_noise": [0.05, 0.01, 0.05, 0.01], "seed": 1}
+    write_json("room-two-doors.scenario.json", s)
+
+
+if __name__ == "__main__":
+    doors = corridor()
+    corridor_scenarios(doors)
+    room_two_doors()
+    print("wrote maps/corridor.{yaml,pgm}, maps/room-two-doors.{yaml,pgm} and scenarios")

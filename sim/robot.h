@@ -1,0 +1,75 @@
+#ifndef DOORNAV_SIM_ROBOT_H_
+#define DOORNAV_SIM_ROBOT_H_
+
+#include <array>
+#include <random>
+#include <vector>
+
+#include "core/occupancy_grid.h"
+#include "core/pose2.h"
+#include "sim/laser_sim.h"
+
+namespace doornav::sim {
+
+// Unicycle motion: exact integration of (v, w) over dt.
+Pose2 IntegrateUnicycle(const Pose2& pose, double v_mps, double w_radps, double dt_s);
+
+// Whether a robot disc at `center` overlaps an occupied grid cell, a leaf
+// board or a person.
+class CollisionChecker {
+ public:
+  explicit CollisionChecker(const OccupancyGrid& grid);
+  bool Collides(const Vec2& center, double radius_m, const DynamicObstacles& obstacles) const;
+  bool CollidesWithGrid(const Vec2& center, double radius_m) const;
+
+ private:
+  const OccupancyGrid& grid_;
+  std::vector<uint8_t> occupied_;
+};
+
+// The odometry noise model of Thrun, Burgard & Fox (Probabilistic Robotics,
+// Table 5.6): a motion decomposed into rot1, trans, rot2, each disturbed by
+// zero-mean Gaussian noise of variance
+//   rot:   alpha1 * rot^2 + alpha2 * trans^2
+//   trans: alpha3 * trans^2 + alpha4 * (rot1^2 + rot2^2).
+// The simulator applies it to the true motion to produce odometry; the
+// particle filters sample the same model.
+struct OdometryDelta {
+  double rot1 = 0.0, trans = 0.0, rot2 = 0.0;
+};
+OdometryDelta DecomposeMotion(const Pose2& from, const Pose2& to);
+Pose2 ApplyDelta(const Pose2& pose, const OdometryDelta& d);
+OdometryDelta SampleNoisyDelta(const OdometryDelta& d, const std::array<double, 4>& alpha,
+                               std::mt19937_64* rng);
+
+// Follows a polyline of waypoints by pure pursuit at a set cruise speed: it
+// steers to a point a lookahead ahead on the path, turns on the spot when
+// that point is far off its heading, and slows down near the end.
+struct RouteFollowerOptions {
+  double lookahead_m = 0.5;
+  double max_angular_radps = 1.5;
+  double turn_in_place_rad = 1.0;   // heading error above which it stops and turns
+  double goal_tolerance_m = 0.1;
+};
+
+class RouteFollower {
+ public:
+  RouteFollower(std::vector<Vec2> waypoints, double speed_mps,
+                const RouteFollowerOptions& options = {});
+  // The velocity command (v, w) from the robot's pose as it believes it to be.
+  std::pair<double, double> Command(const Pose2& map_T_robot);
+  bool done() const { return done_; }
+  void Reset(std::vector<Vec2> waypoints);
+  const std::vector<Vec2>& waypoints() const { return waypoints_; }
+
+ private:
+  std::vector<Vec2> waypoints_;
+  double speed_mps_;
+  RouteFollowerOptions options_;
+  size_t segment_ = 0;  // index of the segment's start waypoint
+  bool done_ = false;
+};
+
+}  // namespace doornav::sim
+
+#endif  // DOORNAV_SIM_ROBOT_H_
