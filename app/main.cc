@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   using namespace doornav::app;
   CLI::App app{"doornav: door-aware indoor navigation (mapping, localization, planning)"};
   app.require_subcommand(1);
+  app.fallthrough();  // --log-level may follow the subcommand too
   std::string log_level = "info";
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical or off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));

@@ -8,10 +8,6 @@ namespace doornav::app {
 void AddMapCommand(CLI::App* app, Runner* run) {
   AddPendingCommand(app, run, "map", "Build a door map from a run log", "issue 4");
 }
-void AddLocalizeCommand(CLI::App* app, Runner* run) {
-  AddPendingCommand(app, run, "localize", "Run MCL or the door-aware filter on a scenario",
-                    "issues 5 and 6");
-}
 void AddPlanCommand(CLI::App* app, Runner* run) {
   AddPendingCommand(app, run, "plan", "Plan a path with door states", "issue 7");
 }

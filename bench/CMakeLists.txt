@@ -8,3 +8,5 @@ function(doornav_benchmark name)
 endfunction()
 
 doornav_benchmark(sim_benchmark SOURCES sim_benchmark.cc LIBS doornav_sim)
+doornav_benchmark(localization_benchmark SOURCES localization_benchmark.cc
+  LIBS doornav_localization doornav_sim)

@@ -7,6 +7,7 @@ add_library(doornav_core
   json_io.cc
   laser_scan.cc
   occupancy_grid.cc
+  odometry_model.cc
   pgm.cc
   ros_map.cc
   run_log.cc

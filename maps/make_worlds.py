@@ -15,8 +15,12 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 RES = 0.05
 FREE, OCC, UNKNOWN = 254, 0, 205
 WALL = 0.1          # wall thickness (m)
-LEAF_OFFSET = 0.02  # a closed leaf's centre line sits this far inside the wall,
-                    # so its face is flush with the wall face
+LEAF_HALF = 0.02    # half a leaf's thickness (boards are 4 cm)
+# A door hangs flush with the side it swings toward: a door opening into a room
+# sits in its frame flush with the room side, so from the corridor its closed
+# leaf is recessed by the wall thickness minus the leaf's (6 cm); a door opening
+# into the corridor is flush with the corridor wall (the paper's Fig. 3 door 2,
+# indistinguishable from the wall when closed).
 HALF_PI = math.pi / 2
 FULL = 1.75         # opening range limit (rad, about 100 deg)
 
@@ -70,7 +74,8 @@ def wall_door(id_, wall_y, side, x_hinge, length, hinge_at, swing):
           "right". swing: "room" (away from the corridor) or "corridor".
     Returns (door dict, (gap_x0, gap_x1)).
     """
-    y = wall_y + side * LEAF_OFFSET
+    offset = (WALL - LEAF_HALF) if swing == "room" else LEAF_HALF
+    y = wall_y + side * offset
     heading = 0.0 if hinge_at == "left" else math.pi
     # Which rotation sense moves the leaf toward +y?
     toward_plus_y = +1 if hinge_at == "left" else -1

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/occupancy_grid.h"
+#include "core/odometry_model.h"
 #include "core/pose2.h"
 #include "sim/laser_sim.h"
 
@@ -26,21 +27,6 @@ class CollisionChecker {
   const OccupancyGrid& grid_;
   std::vector<uint8_t> occupied_;
 };
-
-// The odometry noise model of Thrun, Burgard & Fox (Probabilistic Robotics,
-// Table 5.6): a motion decomposed into rot1, trans, rot2, each disturbed by
-// zero-mean Gaussian noise of variance
-//   rot:   alpha1 * rot^2 + alpha2 * trans^2
-//   trans: alpha3 * trans^2 + alpha4 * (rot1^2 + rot2^2).
-// The simulator applies it to the true motion to produce odometry; the
-// particle filters sample the same model.
-struct OdometryDelta {
-  double rot1 = 0.0, trans = 0.0, rot2 = 0.0;
-};
-OdometryDelta DecomposeMotion(const Pose2& from, const Pose2& to);
-Pose2 ApplyDelta(const Pose2& pose, const OdometryDelta& d);
-OdometryDelta SampleNoisyDelta(const OdometryDelta& d, const std::array<double, 4>& alpha,
-                               std::mt19937_64* rng);
 
 // Follows a polyline of waypoints by pure pursuit at a set cruise speed: it
 // steers to a point a lookahead ahead on the path, turns on the spot when

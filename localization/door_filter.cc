@@ -1,0 +1,588 @@
+#include "localization/door_filter.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "core/geometry.h"
+
+namespace doornav::localization {
+
+DoorParticleFilter::DoorParticleFilter(const OccupancyGrid& static_grid, std::vector<Door> doors,
+                                       const MclOptions& mcl, const DoorFilterOptions& options,
+                                       double range_max_m, uint64_t seed)
+    : ParticleFilter(static_grid, mcl, range_max_m, seed),
+      doors_(std::move(doors)),
+      options_(options),
+      extractor_(options.lines) {
+  BuildDoorGrid();
+  door_estimates_.resize(doors_.size());
+  ref_angle_.assign(doors_.size(), 0.0);
+  ref_dir_.resize(doors_.size());
+  for (int k = 0; k < num_doors(); ++k) {
+    ref_dir_[k] = Vec2(std::cos(doors_[k].closed_heading_rad), std::sin(doors_[k].closed_heading_rad));
+  }
+  const size_t cap = static_cast<size_t>(std::max(mcl.max_particles, mcl.min_particles));
+  mean_.reserve(cap * doors_.size());
+  var_.reserve(cap * doors_.size());
+  next_mean_.reserve(cap * doors_.size());
+  next_var_.reserve(cap * doors_.size());
+  observed_.reserve(cap * doors_.size());
+}
+
+void DoorParticleFilter::BuildDoorGrid() {
+  const OccupancyGrid& g = grid();
+  // Aligned with the likelihood field, 2^kDoorGridShift field cells a side,
+  // so the importance loop finds a beam's door cell from its field cell.
+  (void)g;
+  door_grid_res_ = field().resolution() * (1 << kDoorGridShift);
+  door_grid_x0_ = field().origin_x();
+  door_grid_y0_ = field().origin_y();
+  door_grid_w_ = (field().width() >> kDoorGridShift) + 1;
+  door_grid_h_ = (field().height() >> kDoorGridShift) + 1;
+  door_cell_start_.assign(static_cast<size_t>(door_grid_w_) * door_grid_h_ + 1, 0);
+  const double half_diag = door_grid_res_ * std::sqrt(0.5);
+  // A cell is listed for a door when it lies within the margin of the
+  // sector the leaf sweeps over its opening range (not the whole disc: most
+  // of the disc is wall and corridor the leaf never reaches).
+  auto reaches = [&](int k, int cx, int cy) {
+    const Door& d = doors_[k];
+    const Vec2 c(door_grid_x0_ + (cx + 0.5) * door_grid_res_,
+                 door_grid_y0_ + (cy + 0.5) * door_grid_res_);
+    const Vec2 v = c - d.hinge;
+    const double reach = options_.association_margin_m + half_diag;
+    const double rel = AngleDiff(std::atan2(v.y(), v.x()), d.closed_heading_rad);
+    double dist;
+    if (rel >= d.opening_min_rad && rel <= d.opening_max_rad) {
+      dist = std::max(0.0, v.norm() - d.length_m);
+    } else {
+      dist = std::min(PointSegmentDistance(c, d.Leaf(d.opening_min_rad)),
+                      PointSegmentDistance(c, d.Leaf(d.opening_max_rad)));
+    }
+    return dist <= reach;
+  };
+  // Two passes: count, then fill (CSR).
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<int> fill;
+    if (pass == 1) {
+      for (size_t i = 1; i < door_cell_start_.size(); ++i) {
+        door_cell_start_[i] += door_cell_start_[i - 1];
+      }
+      door_cell_doors_.assign(door_cell_start_.back(), 0);
+      fill.assign(door_cell_start_.begin(), door_cell_start_.end() - 1);
+    }
+    for (int k = 0; k < num_doors(); ++k) {
+      const double r = doors_[k].length_m + options_.association_margin_m + door_grid_res_;
+      const int x0 = std::max(0, int(std::floor((doors_[k].hinge.x() - r - door_grid_x0_) / door_grid_res_)));
+      const int x1 = std::min(door_grid_w_ - 1, int(std::floor((doors_[k].hinge.x() + r - door_grid_x0_) / door_grid_res_)));
+      const int y0 = std::max(0, int(std::floor((doors_[k].hinge.y() - r - door_grid_y0_) / door_grid_res_)));
+      const int y1 = std::min(door_grid_h_ - 1, int(std::floor((doors_[k].hinge.y() + r - door_grid_y0_) / door_grid_res_)));
+      for (int cy = y0; cy <= y1; ++cy) {
+        for (int cx = x0; cx <= x1; ++cx) {
+          if (!reaches(k, cx, cy)) continue;
+          const size_t cell = static_cast<size_t>(cy) * door_grid_w_ + cx;
+          if (pass == 0) {
+            ++door_cell_start_[cell + 1];
+          } else {
+            door_cell_doors_[fill[cell]++] = k;
+          }
+        }
+      }
+    }
+  }
+}
+
+void DoorParticleFilter::SetPrior(int particle) {
+  for (int k = 0; k < num_doors(); ++k) {
+    const Door& d = doors_[k];
+    const double span = d.opening_max_rad - d.opening_min_rad;
+    const double std = options_.initial_std_fraction * span;
+    mean_[Row(particle) + k] = 0.5 * (d.opening_min_rad + d.opening_max_rad);
+    var_[Row(particle) + k] = std * std;
+  }
+}
+
+void DoorParticleFilter::OnInit(int n) {
+  mean_.resize(static_cast<size_t>(n) * doors_.size());
+  var_.resize(mean_.size());
+  observed_.assign(mean_.size(), 0);
+  for (int i = 0; i < n; ++i) SetPrior(i);
+  ComputeDoorEstimates();
+}
+
+void DoorParticleFilter::OnPredict(double dt_s) {
+  // Step 1 (Sec. IV-1): d_t = d_{t-1} + eps, eps ~ N(0, sigma_d^2 dt). The
+  // variance never grows past the initial belief's.
+  const double q = options_.sigma_d_rad * options_.sigma_d_rad * std::max(0.0, dt_s);
+  const int n = size();
+  for (int k = 0; k < num_doors(); ++k) {
+    const double span = doors_[k].opening_max_rad - doors_[k].opening_min_rad;
+    const double cap = std::pow(options_.initial_std_fraction * span, 2);
+    for (int i = 0; i < n; ++i) {
+      double& v = var_[Row(i) + k];
+      v = std::min(v + q, cap);
+    }
+  }
+}
+
+double DoorParticleFilter::LeafDistance(int k, double angle, const Vec2& p, double* deriv) const {
+  const Door& d = doors_[k];
+  const double phi = d.closed_heading_rad + angle;
+  const Vec2 u(std::cos(phi), std::sin(phi));
+  const Vec2 v = p - d.hinge;
+  const double t = u.dot(v);
+  double dist, dd;
+  if (t <= 0.0) {
+    dist = v.norm();  // nearest to the hinge: rotating does not move it
+    dd = 0.0;
+  } else if (t >= d.length_m) {
+    const Vec2 e = p - (d.hinge + d.length_m * u);
+    dist = e.norm();
+    const Vec2 du(-u.y(), u.x());
+    dd = dist > 1e-12 ? -e.dot(d.length_m * du) / dist : 0.0;
+  } else {
+    const double s = u.x() * v.y() - u.y() * v.x();
+    dist = std::abs(s);
+    dd = s >= 0 ? -t : t;
+  }
+  const double half = 0.5 * options_.leaf_thickness_m;
+  if (dist <= half) {
+    dd = 0.0;
+    dist = 0.0;
+  } else {
+    dist -= half;
+  }
+  if (deriv) *deriv = dd;
+  return dist;
+}
+
+void DoorParticleFilter::AccumulateLogLikelihood(int begin, int end, double* log_lik) const {
+  const std::vector<Vec2>& pts = beam_points();
+  const size_t nb = pts.size();
+  const double sigma2 = options().field.sigma_hit_m * options().field.sigma_hit_m;
+  const LikelihoodField& f = field();
+  const double near_max = f.LogLikelihoodOfDistance(0.0) - options_.skip_door_below_max;
+  // The door term's model, LikelihoodField::LogLikelihoodOfDistance, inlined
+  // in float: exp and log in single precision are several times faster.
+  const float z_hit = static_cast<float>(options().field.z_hit);
+  const float z_rand_floor = static_cast<float>(std::exp(f.LogLikelihoodOfDistance(1e9)));
+  const double half_thick = 0.5 * options_.leaf_thickness_m;
+  // Per-thread cache of each door's leaf direction for the current particle.
+  thread_local std::vector<int> stamp;
+  thread_local std::vector<Vec2> dir;
+  stamp.assign(doors_.size(), -1);
+  dir.resize(doors_.size());
+  for (int i = begin; i < end; ++i) {
+    const double c = std::cos(p_.theta[i]), s = std::sin(p_.theta[i]);
+    const double px = p_.x[i], py = p_.y[i];
+    const size_t row = Row(i);
+    double sum = 0.0;
+    for (size_t b = 0; b < nb; ++b) {
+      const double ex = px + c * pts[b].x() - s * pts[b].y();
+      const double ey = py + s * pts[b].x() + c * pts[b].y();
+      int ix, iy;
+      if (!f.Locate(ex, ey, &ix, &iy)) {
+        sum += f.log_p_outside();
+        continue;
+      }
+      double best = f.LogLikelihoodAt(ix, iy);
+      const size_t cell = static_cast<size_t>(iy >> kDoorGridShift) * door_grid_w_ +
+                          static_cast<size_t>(ix >> kDoorGridShift);
+      const int j0 = door_cell_start_[cell], j1 = door_cell_start_[cell + 1];
+      // A door term is at most log(z_hit + z_rand / z_max), the static term's
+      // maximum: an endpoint that already lies on a wall (within ~3 cm) is not
+      // explained noticeably better by a leaf, and most cells have no door.
+      if (j0 == j1 || best >= near_max) {
+        sum += best;
+        continue;
+      }
+      for (int j = j0; j < j1; ++j) {
+        const int k = door_cell_doors_[j];
+        const Door& d = doors_[k];
+        if (stamp[k] != i) {
+          stamp[k] = i;
+          dir[k] = RotateDirection(k, mean_[row + k]);
+        }
+        // Eqs. (5)-(6): distance of the endpoint to the leaf at the mean
+        // angle, the angle marginalised to first order:
+        // variance sigma_hit^2 + (d dist / d a)^2 var(a).
+        const Vec2& u = dir[k];
+        const double vx = ex - d.hinge.x(), vy = ey - d.hinge.y();
+        const double t = u.x() * vx + u.y() * vy;
+        double dist, dd;
+        if (t <= 0.0) {
+          dist = std::sqrt(vx * vx + vy * vy);
+          dd = 0.0;
+        } else if (t >= d.length_m) {
+          const double fx = vx - d.length_m * u.x(), fy = vy - d.length_m * u.y();
+          dist = std::sqrt(fx * fx + fy * fy);
+          dd = dist > 1e-12 ? -(fx * -u.y() + fy * u.x()) * d.length_m / dist : 0.0;
+        } else {
+          dist = std::abs(u.x() * vy - u.y() * vx);
+          dd = t;
+        }
+        dist = std::max(0.0, dist - half_thick);
+        const double var = sigma2 + dd * dd * var_[row + k];
+        // Beyond 3 sigma the door term is no better than the uniform floor,
+        // which the static term already matches: skip the exp and log.
+        if (dist * dist > 9.0 * var) continue;
+        const float hit = z_hit * std::sqrt(static_cast<float>(sigma2 / var)) *
+                          std::exp(static_cast<float>(-dist * dist / (2.0 * var)));
+        // Maximum-likelihood association between the static map and each
+        // door: the hinge is both a grid cell and a leaf end, and taking the
+        // better of the two counts it once.
+        best = std::max(best, static_cast<double>(std::log(hit + z_rand_floor)));
+      }
+      sum += best;
+    }
+    log_lik[i] += sum;
+  }
+}
+
+Vec2 DoorParticleFilter::RotateDirection(int k, double angle) const {
+  // The leaf direction at `angle`, from the door's reference direction
+  // (its estimate at the last update) rotated by the small difference with a
+  // Taylor series: most particles sit close to the estimate, and this saves a
+  // sincos per particle and door. Far from it, the exact functions.
+  const double delta = angle - ref_angle_[k];
+  if (std::abs(delta) > 0.3) {
+    const double phi = doors_[k].closed_heading_rad + angle;
+    return {std::cos(phi), std::sin(phi)};
+  }
+  const double d2 = delta * delta;
+  const double cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 / 720.0));
+  const double sd = delta * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 / 5040.0)));
+  const Vec2& r = ref_dir_[k];
+  return {r.x() * cd - r.y() * sd, r.x() * sd + r.y() * cd};
+}
+
+void DoorParticleFilter::BuildSegmentHash() {
+  // A square hash around the laser of (2 hash_half_)^2 cells holding segment
+  // end points (2 * segment + end).
+  const int side = 2 * hash_half_;
+  hash_start_.assign(static_cast<size_t>(side) * side + 1, 0);
+  auto cell_of = [&](const Vec2& p) -> int {
+    const int cx = static_cast<int>(std::floor(p.x() / hash_res_)) + hash_half_;
+    const int cy = static_cast<int>(std::floor(p.y() / hash_res_)) + hash_half_;
+    if (cx < 0 || cy < 0 || cx >= side || cy >= side) return -1;
+    return cy * side + cx;
+  };
+  for (const ScanSegment& s : segments_) {
+    for (const Vec2* e : {&s.a, &s.b}) {
+      const int c = cell_of(*e);
+      if (c >= 0) ++hash_start_[c + 1];
+    }
+  }
+  for (size_t i = 1; i < hash_start_.size(); ++i) hash_start_[i] += hash_start_[i - 1];
+  hash_items_.assign(hash_start_.back(), 0);
+  hash_fill_.assign(hash_start_.begin(), hash_start_.end() - 1);
+  for (size_t si = 0; si < segments_.size(); ++si) {
+    const ScanSegment& s = segments_[si];
+    for (int end = 0; end < 2; ++end) {
+      const int c = cell_of(end == 0 ? s.a : s.b);
+      if (c >= 0) hash_items_[hash_fill_[c]++] = static_cast<int>(2 * si + end);
+    }
+  }
+  // The cells each segment's body passes through (sampled at a third of a
+  // cell), for the flush-door fallback: a door's hinge then only meets the
+  // segments that pass near it.
+  body_start_.assign(static_cast<size_t>(side) * side + 1, 0);
+  body_pairs_.clear();
+  for (size_t si = 0; si < segments_.size(); ++si) {
+    const ScanSegment& s = segments_[si];
+    const int steps = static_cast<int>(std::ceil(s.length() / (hash_res_ / 3.0))) + 1;
+    int last = -1;
+    for (int k = 0; k <= steps; ++k) {
+      const int c = cell_of(s.a + (s.b - s.a) * (double(k) / steps));
+      if (c >= 0 && c != last) body_pairs_.emplace_back(c, static_cast<int>(si));
+      last = c;
+    }
+  }
+  for (const auto& [c, si] : body_pairs_) ++body_start_[c + 1];
+  for (size_t i = 1; i < body_start_.size(); ++i) body_start_[i] += body_start_[i - 1];
+  body_items_.assign(body_start_.back(), 0);
+  hash_fill_.assign(body_start_.begin(), body_start_.end() - 1);
+  for (const auto& [c, si] : body_pairs_) body_items_[hash_fill_[c]++] = si;
+}
+
+namespace {
+
+// A laser pose with its rotation precomputed: maps map points into the laser
+// frame without trigonometry.
+struct LaserFrame {
+  Pose2 pose;
+  double c, s;
+  explicit LaserFrame(const Pose2& map_T_laser)
+      : pose(map_T_laser), c(std::cos(map_T_laser.theta)), s(std::sin(map_T_laser.theta)) {}
+  Vec2 ToLaser(const Vec2& p) const {
+    const double dx = p.x() - pose.x, dy = p.y() - pose.y;
+    return {c * dx + s * dy, -s * dx + c * dy};
+  }
+};
+
+}  // namespace
+
+bool DoorParticleFilter::ObserveDoor(int k, const Pose2& map_T_laser, double prior,
+                                     double* angle) const {
+  return ObserveDoorFrom(k, LaserFrame(map_T_laser), prior, angle);
+}
+
+template <typename Frame>
+bool DoorParticleFilter::ObserveDoorFrom(int k, const Frame& frame, double prior,
+                                         double* angle) const {
+  // Candidates from the hash cells around the hinge (1 to 4 per look-up).
+  const Vec2 h = frame.ToLaser(doors_[k].hinge);
+  const int side = 2 * hash_half_;
+  std::array<int, 64> ends, bodies;
+  int n_ends = 0, n_bodies = 0;
+  auto gather = [&](double r, const std::vector<int>& start, const std::vector<int>& items,
+                    std::array<int, 64>* out, int* n) {
+    const int x0 = std::max(0, static_cast<int>(std::floor((h.x() - r) / hash_res_)) + hash_half_);
+    const int x1 = std::min(side - 1, static_cast<int>(std::floor((h.x() + r) / hash_res_)) + hash_half_);
+    const int y0 = std::max(0, static_cast<int>(std::floor((h.y() - r) / hash_res_)) + hash_half_);
+    const int y1 = std::min(side - 1, static_cast<int>(std::floor((h.y() + r) / hash_res_)) + hash_half_);
+    for (int y = y0; y <= y1; ++y) {
+      for (int x = x0; x <= x1; ++x) {
+        for (int j = start[y * side + x]; j < start[y * side + x + 1] && *n < 64; ++j) {
+          (*out)[(*n)++] = items[j];
+        }
+      }
+    }
+  };
+  gather(options_.hinge_match_m, hash_start_, hash_items_, &ends, &n_ends);
+  gather(options_.flush_distance_m, body_start_, body_items_, &bodies, &n_bodies);
+  return MatchDoor(k, frame, prior, ends.data(), n_ends, bodies.data(), n_bodies, angle);
+}
+
+template <typename Frame>
+bool DoorParticleFilter::MatchDoor(int k, const Frame& frame, double prior, const int* ends,
+                                   int n_ends, const int* bodies, int n_bodies,
+                                   double* angle) const {
+  const Door& d = doors_[k];
+  const Pose2& map_T_laser = frame.pose;
+  const Vec2 h = frame.ToLaser(d.hinge);  // the hinge in the laser frame
+  const double lo = d.opening_min_rad - options_.range_margin_rad;
+  const double hi = d.opening_max_rad + options_.range_margin_rad;
+  auto in_range = [&](double a) { return a >= lo && a <= hi; };
+  // The opening angle of a laser-frame direction, unwrapped toward the range.
+  auto opening = [&](double heading_laser) {
+    double a = NormalizeAngle(map_T_laser.theta + heading_laser - d.closed_heading_rad);
+    const double mid = 0.5 * (d.opening_min_rad + d.opening_max_rad);
+    if (a - mid > M_PI) a -= 2 * M_PI;
+    if (a - mid < -M_PI) a += 2 * M_PI;
+    return a;
+  };
+
+  // A segment with an end near the hinge, of similar length, heading inside
+  // the opening range (Fig. 3, segment 4).
+  double best_dist = options_.hinge_match_m;
+  bool found = false;
+  for (int j = 0; j < n_ends; ++j) {
+    const ScanSegment& s = segments_[ends[j] / 2];
+    const bool at_a = ends[j] % 2 == 0;
+    const Vec2& near_end = at_a ? s.a : s.b;
+    const Vec2& far_end = at_a ? s.b : s.a;
+    const double dist = (near_end - h).norm();
+    if (dist >= best_dist) continue;
+    const double len = s.length();
+    if (len < options_.min_length_fraction * d.length_m ||
+        len > options_.max_length_fraction * d.length_m) {
+      continue;
+    }
+    const Vec2 dir = far_end - near_end;
+    const double a = opening(std::atan2(dir.y(), dir.x()));
+    if (!in_range(a)) continue;
+    best_dist = dist;
+    *angle = a;
+    found = true;
+  }
+  if (found) return true;
+
+  // The fallback (Fig. 3, door 2): a door parallel to the adjacent wall merges
+  // with it into a longer segment that passes close to the hinge.
+  double best_gap = options_.flush_distance_m;
+  for (int j = 0; j < n_bodies; ++j) {
+    const ScanSegment& s = segments_[bodies[j]];
+    const double len = s.length();
+    if (len <= d.length_m) continue;
+    const Vec2 u = (s.b - s.a) / len;
+    const double t = u.dot(h - s.a);
+    if (t < -options_.hinge_match_m || t > len + options_.hinge_match_m) continue;
+    const double gap = PointLineDistance(h, {s.a, s.b});
+    if (gap >= best_gap) continue;
+    const double heading = std::atan2(u.y(), u.x());
+    const double a1 = opening(heading), a2 = opening(heading + M_PI);
+    // The segment must cover the whole leaf at that angle, free end included:
+    // a wall that merely passes the hinge of an open door (whose doorway then
+    // breaks the wall) must not read as a closed door.
+    auto covers = [&](double a) {
+      if (!in_range(a)) return false;
+      const Vec2 free_end = frame.ToLaser(d.FreeEnd(a));
+      const double tf = u.dot(free_end - s.a);
+      return tf >= -options_.hinge_match_m && tf <= len + options_.hinge_match_m &&
+             PointLineDistance(free_end, {s.a, s.b}) < options_.flush_distance_m + 0.05;
+    };
+    const bool ok1 = covers(a1), ok2 = covers(a2);
+    if (!ok1 && !ok2) continue;
+    best_gap = gap;
+    *angle = ok1 && ok2 ? (std::abs(a1 - prior) < std::abs(a2 - prior) ? a1 : a2) : ok1 ? a1 : a2;
+    found = true;
+  }
+  return found;
+}
+
+void DoorParticleFilter::PrefilterCandidates(const Pose2& robot_T_laser) {
+  // Bound the whole particle cloud around one reference particle: every
+  // particle's laser lies within r_m of the reference laser and its heading
+  // within dtheta. A scan point p then lands, for any particle, within
+  // r_m + |p| dtheta of where the reference puts it, so a segment that is
+  // farther than that from a door's hinge cannot match the door for any
+  // particle. In tracking this leaves each door a handful of candidates (or
+  // none); a spread-out cloud (global localization) uses the hash instead.
+  prefiltered_ = false;
+  const int n = size();
+  if (n == 0) return;
+  const Pose2 ref = Pose2(p_.x[0], p_.y[0], p_.theta[0]) * robot_T_laser;
+  const double c = std::cos(ref.theta), s = std::sin(ref.theta);
+  double r2 = 0.0, dtheta = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double dx = p_.x[i] - p_.x[0], dy = p_.y[i] - p_.y[0];
+    r2 = std::max(r2, dx * dx + dy * dy);
+    dtheta = std::max(dtheta, std::abs(AngleDiff(p_.theta[i], p_.theta[0])));
+  }
+  // Laser positions differ by the robot offsets plus the mount's arm turned
+  // by the heading difference (at most |mount| * dtheta).
+  const double r = std::sqrt(r2) + robot_T_laser.translation().norm() * dtheta;
+  if (r > options_.prefilter_max_spread_m || dtheta > options_.prefilter_max_spread_rad) return;
+  prefiltered_ = true;
+  auto to_map = [&](const Vec2& p) {
+    return Vec2(ref.x + c * p.x() - s * p.y(), ref.y + s * p.x() + c * p.y());
+  };
+  cand_end_start_.assign(doors_.size() + 1, 0);
+  cand_body_start_.assign(doors_.size() + 1, 0);
+  cand_ends_.clear();
+  cand_bodies_.clear();
+  const double range = options_.observation_range_m + r;
+  for (int k = 0; k < num_doors(); ++k) {
+    const Door& d = doors_[k];
+    if ((d.hinge - ref.translation()).norm() <= range) {
+      for (size_t si = 0; si < segments_.size(); ++si) {
+        const ScanSegment& sg = segments_[si];
+        for (int end = 0; end < 2; ++end) {
+          const Vec2& p = end == 0 ? sg.a : sg.b;
+          const double slack = r + p.norm() * dtheta;
+          if ((to_map(p) - d.hinge).norm() <= options_.hinge_match_m + slack) {
+            cand_ends_.push_back(static_cast<int>(2 * si + end));
+          }
+        }
+        if (sg.length() > d.length_m) {
+          const double slack = r + std::max(sg.a.norm(), sg.b.norm()) * dtheta;
+          if (PointSegmentDistance(d.hinge, {to_map(sg.a), to_map(sg.b)}) <=
+              options_.flush_distance_m + options_.hinge_match_m + slack) {
+            cand_bodies_.push_back(static_cast<int>(si));
+          }
+        }
+      }
+    }
+    cand_end_start_[k + 1] = static_cast<int>(cand_ends_.size());
+    cand_body_start_[k + 1] = static_cast<int>(cand_bodies_.size());
+  }
+}
+
+void DoorParticleFilter::OnWeighted(const LaserScan& scan, const Pose2& robot_T_laser) {
+  // Step 3 (Sec. IV-3): lines are extracted once per scan; each particle
+  // looks for its doors in them from its own pose and updates its Kalman
+  // filters with the observed angles.
+  extractor_.Extract(scan, &segments_);
+  PrefilterCandidates(robot_T_laser);
+  if (!prefiltered_) BuildSegmentHash();
+  const int n = size();
+  observed_.assign(static_cast<size_t>(n) * doors_.size(), 0);
+  const double r = options_.observation_sigma_rad * options_.observation_sigma_rad;
+  const double range2 = options_.observation_range_m * options_.observation_range_m;
+  pool().ParallelFor(n, [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      const double c = std::cos(p_.theta[i]), s = std::sin(p_.theta[i]);
+      const Pose2& mount = robot_T_laser;
+      const LaserFrame frame(Pose2(p_.x[i] + c * mount.x - s * mount.y,
+                                   p_.y[i] + s * mount.x + c * mount.y, p_.theta[i] + mount.theta));
+      const size_t row = Row(i);
+      for (int k = 0; k < num_doors(); ++k) {
+        const Vec2 dv = doors_[k].hinge - frame.pose.translation();
+        if (dv.squaredNorm() > range2) continue;
+        double z;
+        if (prefiltered_) {
+          const int e0 = cand_end_start_[k], e1 = cand_end_start_[k + 1];
+          const int b0 = cand_body_start_[k], b1 = cand_body_start_[k + 1];
+          if (e0 == e1 && b0 == b1) continue;
+          if (!MatchDoor(k, frame, mean_[row + k], cand_ends_.data() + e0, e1 - e0,
+                         cand_bodies_.data() + b0, b1 - b0, &z)) {
+            continue;
+          }
+        } else if (!ObserveDoorFrom(k, frame, mean_[row + k], &z)) {
+          continue;
+        }
+        // The linear Kalman update of the door's opening angle.
+        double& m = mean_[row + k];
+        double& v = var_[row + k];
+        const double gain = v / (v + r);
+        m = std::clamp(m + gain * (z - m), doors_[k].opening_min_rad, doors_[k].opening_max_rad);
+        v = (1.0 - gain) * v;
+        observed_[row + k] = 1;
+      }
+    }
+  });
+  ComputeDoorEstimates();
+}
+
+void DoorParticleFilter::ComputeDoorEstimates() {
+  const int n = size();
+  if (n == 0) return;
+  NormalizedWeights(&weights_scratch_);
+  for (int k = 0; k < num_doors(); ++k) {
+    double mean = 0.0, observed = 0.0;
+    for (int i = 0; i < n; ++i) {
+      mean += weights_scratch_[i] * mean_[Row(i) + k];
+      if (!observed_.empty()) observed += weights_scratch_[i] * observed_[Row(i) + k];
+    }
+    // Law of total variance: E[var] + Var[mean].
+    double var = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double dm = mean_[Row(i) + k] - mean;
+      var += weights_scratch_[i] * (var_[Row(i) + k] + dm * dm);
+    }
+    DoorEstimate& e = door_estimates_[k];
+    ref_angle_[k] = mean;
+    ref_dir_[k] = Vec2(std::cos(doors_[k].closed_heading_rad + mean),
+                       std::sin(doors_[k].closed_heading_rad + mean));
+    e.angle_rad = mean;
+    e.std_rad = std::sqrt(var);
+    e.state = doors_[k].Classify(mean);
+    e.observed_weight = observed;
+  }
+}
+
+void DoorParticleFilter::OnResample(const std::vector<int>& parents) {
+  // Step 4: each new particle carries its parent's door filters (a row copy
+  // into the second buffer); injected particles start from the prior.
+  const size_t d = doors_.size();
+  const int n = static_cast<int>(parents.size());
+  next_mean_.resize(static_cast<size_t>(n) * d);
+  next_var_.resize(next_mean_.size());
+  next_observed_.assign(next_mean_.size(), 0);
+  for (int m = 0; m < n; ++m) {
+    const int i = parents[m];
+    if (i < 0) continue;
+    std::copy_n(mean_.begin() + Row(i), d, next_mean_.begin() + m * d);
+    std::copy_n(var_.begin() + Row(i), d, next_var_.begin() + m * d);
+    std::copy_n(observed_.begin() + Row(i), d, next_observed_.begin() + m * d);
+  }
+  std::swap(mean_, next_mean_);
+  std::swap(var_, next_var_);
+  observed_.swap(next_observed_);
+  for (int m = 0; m < n; ++m) {
+    if (parents[m] < 0) SetPrior(m);
+  }
+}
+
+}  // namespace doornav::localization

@@ -1,0 +1,53 @@
+#ifndef DOORNAV_LOCALIZATION_LINE_EXTRACTION_H_
+#define DOORNAV_LOCALIZATION_LINE_EXTRACTION_H_
+
+#include <vector>
+
+#include "core/laser_scan.h"
+#include "core/pose2.h"
+
+namespace doornav::localization {
+
+// A line segment found in a scan, in the laser frame, from the first to the
+// last of its points in beam order.
+struct ScanSegment {
+  Vec2 a = Vec2::Zero();
+  Vec2 b = Vec2::Zero();
+  int points = 0;
+  double length() const { return (b - a).norm(); }
+};
+
+struct LineExtractionOptions {
+  // Douglas-Peucker: split where a point lies farther than this from the chord.
+  double split_distance_m = 0.03;
+  // Consecutive points farther apart than max(gap_m, gap_factor * range *
+  // angle_increment) start a new polyline (an occlusion or a doorway).
+  double gap_m = 0.15;
+  double gap_factor = 4.0;
+  int min_points = 4;
+  double min_length_m = 0.15;
+};
+
+// Extracts the polygon of a scan (Douglas & Peucker 1973; the paper's Fig. 3)
+// and returns its edges as segments, each refitted to its points by total
+// least squares with the end points projected onto the fitted line.
+// Scratch vectors are members: repeated calls do not allocate once grown.
+class LineExtractor {
+ public:
+  explicit LineExtractor(const LineExtractionOptions& options = {}) : options_(options) {}
+  void Extract(const LaserScan& scan, std::vector<ScanSegment>* out);
+
+ private:
+  void Split(int first, int last);
+  void Emit(int first, int last, std::vector<ScanSegment>* out) const;
+
+  LineExtractionOptions options_;
+  std::vector<Vec2> points_;
+  std::vector<int> beams_;
+  std::vector<int> vertices_;
+  std::vector<std::pair<int, int>> stack_;
+};
+
+}  // namespace doornav::localization
+
+#endif  // DOORNAV_LOCALIZATION_LINE_EXTRACTION_H_
