@@ -32,6 +32,7 @@ struct LocalizeArgs {
   int threads = 2;
   double sigma_hit_m = 0.1;
   double update_min_d_m = 0.1;
+  double exponent = 1.0;
 };
 
 int RunLocalize(const LocalizeArgs& args) {
@@ -59,6 +60,7 @@ int RunLocalize(const LocalizeArgs& args) {
   options.mcl.threads = args.threads;
   options.mcl.field.sigma_hit_m = args.sigma_hit_m;
   options.mcl.update_min_d_m = args.update_min_d_m;
+  options.mcl.likelihood_exponent = args.exponent;
   const uint64_t base_seed = args.seed >= 0 ? static_cast<uint64_t>(args.seed) : scenario.seed;
 
   nlohmann::json rows = nlohmann::json::array();
@@ -169,6 +171,9 @@ void AddLocalizeCommand(CLI::App* app, Runner* run) {
       ->check(CLI::Range(1, 64));
   sub->add_option("--sigma-hit", args->sigma_hit_m, "End-point model sigma_hit (m)")
       ->check(CLI::Range(0.001, 10.0));
+  sub->add_option("--likelihood-exponent", args->exponent,
+                  "Scale of the scan log-likelihood (beam correlation)")
+      ->check(CLI::Range(0.001, 1.0));
   sub->add_option("--update-min-d", args->update_min_d_m, "Update after this much motion (m)")
       ->check(CLI::Range(0.0, 10.0));
   sub->add_option("--json", args->json, "Write a JSON report here");

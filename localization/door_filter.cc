@@ -324,7 +324,13 @@ struct LaserFrame {
 
 bool DoorParticleFilter::ObserveDoor(int k, const Pose2& map_T_laser, double prior,
                                      double* angle) const {
-  return ObserveDoorFrom(k, LaserFrame(map_T_laser), prior, angle);
+  // Every segment is a candidate here (the per-particle paths narrow them down
+  // with the hash or the pre-selection first).
+  std::vector<int> ends(2 * segments_.size()), bodies(segments_.size());
+  for (size_t i = 0; i < ends.size(); ++i) ends[i] = static_cast<int>(i);
+  for (size_t i = 0; i < bodies.size(); ++i) bodies[i] = static_cast<int>(i);
+  return MatchDoor(k, LaserFrame(map_T_laser), prior, ends.data(), static_cast<int>(ends.size()),
+                   bodies.data(), static_cast<int>(bodies.size()), angle);
 }
 
 template <typename Frame>

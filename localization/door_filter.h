@@ -74,6 +74,10 @@ class DoorParticleFilter : public ParticleFilter {
   // One particle's Kalman filter for a door.
   double door_mean(int particle, int door) const { return mean_[Row(particle) + door]; }
   double door_var(int particle, int door) const { return var_[Row(particle) + door]; }
+  void SetDoorState(int particle, int door, double mean_rad, double var_rad2) {
+    mean_[Row(particle) + door] = mean_rad;
+    var_[Row(particle) + door] = var_rad2;
+  }
   const std::vector<ScanSegment>& segments() const { return segments_; }
 
   // The distance from `p` to door k's leaf face at angle `a`, and its

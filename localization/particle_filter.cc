@@ -16,13 +16,16 @@ double LogAddExp(double a, double b) {
   return a + std::log1p(std::exp(b - a));
 }
 
-// Fox 2003, Eq. (15): samples needed for k occupied bins.
+}  // namespace
+
 int KldBound(int k, double epsilon, double z) {
   if (k <= 1) return 1;
   const double a = 2.0 / (9.0 * (k - 1));
   const double b = 1.0 - a + std::sqrt(a) * z;
   return static_cast<int>(std::ceil((k - 1) / (2.0 * epsilon) * b * b * b));
 }
+
+namespace {
 
 uint64_t Mix(uint64_t h) {
   h ^= h >> 33;
@@ -183,7 +186,7 @@ bool ParticleFilter::Update(const Pose2& odom, const LaserScan& scan, const Pose
   }
   double mx = -INFINITY;
   for (int i = 0; i < n; ++i) {
-    p_.log_w[i] += log_lik_[i];
+    p_.log_w[i] += options_.likelihood_exponent * log_lik_[i];
     mx = std::max(mx, p_.log_w[i]);
   }
   double sum = 0.0, sum2 = 0.0;

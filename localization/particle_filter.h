@@ -40,6 +40,13 @@ struct MclOptions {
   double update_min_a_rad = 0.1;
   // Beams used per update, evenly spaced over the scan (amcl max_beams).
   int beams = 60;
+  // Neighbouring beams are not independent (they see the same wall), so the
+  // product of 60 beam likelihoods is overconfident: a single scan then wipes
+  // out all but a few particles and KLD shrinks the set before the robot has
+  // moved. The log-likelihood is scaled by this exponent (Thrun et al.,
+  // Sec. 6.3.5: "the measurement model is made less confident"). 1 = the
+  // plain product of Eq. (5).
+  double likelihood_exponent = 1.0;
   // sample_motion_model_odometry noise, alpha1..alpha4 (see core/odometry_model.h).
   std::array<double, 4> alpha{0.05, 0.01, 0.05, 0.01};
   LikelihoodFieldOptions field;
@@ -88,6 +95,9 @@ struct ParticleArrays {
 // field, low-variance resampling on low ESS, KLD-adaptive particle count,
 // optional augmented-MCL injection. The door-aware filter derives from it and
 // adds per-particle door states through the protected hooks.
+// Fox 2003, Eq. (15): the sample size for k occupied bins.
+int KldBound(int k, double epsilon, double z);
+
 class ParticleFilter {
  public:
   ParticleFilter(const OccupancyGrid& grid, const MclOptions& options, double range_max_m,
@@ -135,10 +145,15 @@ class ParticleFilter {
   const std::vector<Vec2>& beam_points() const { return beam_points_; }
   const std::vector<int>& beam_indices() const { return beam_indices_; }
   ThreadPool& pool() { return *pool_; }
+  // Low-variance resampling of the current weights (KLD-sized when adaptive);
+  // parents with probability p_inject replaced by random particles.
+  void Resample(double p_inject);
+  // Recomputes the cached normalised weights from p_.log_w (after a derived
+  // class or a test has set them).
+  void RefreshWeights() { NormalizedWeights(&weights_); }
   ParticleArrays p_;
 
  private:
-  void Resample(double p_inject);
   int KldTarget(const std::vector<int>& parents, int n) const;
   void ComputeEstimate();
   Pose2 RandomFreePose();

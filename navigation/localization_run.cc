@@ -94,9 +94,16 @@ LocalizationRunResult RunLocalization(const Scenario& scenario, const OccupancyG
           sq_sum += s.door_sq_error_sum;
           result.door_observations += s.doors_observed;
         }
-        if (!result.localized && s.converged && s.error_m < options.success_error_m) {
+        // Localized: converged within success_error_m of the truth, and
+        // staying so to the end of the run (a wrong hypothesis that merely
+        // crosses the truth does not count). time_to_converge is when that
+        // last began.
+        if (s.converged && s.error_m < options.success_error_m) {
+          if (!result.localized) result.time_to_converge_s = s.t_s;
           result.localized = true;
-          result.time_to_converge_s = s.t_s;
+        } else {
+          result.localized = false;
+          result.time_to_converge_s = -1.0;
         }
         result.steps.push_back(s);
       });

@@ -51,8 +51,10 @@ struct LocalizationRunResult {
   double max_error_m = 0.0;
   double mean_heading_error_rad = 0.0;
   double final_error_m = 0.0;
-  bool localized = false;          // error < success_error_m and converged, at some step
-  double time_to_converge_s = -1;  // first such step (-1: never)
+  // Converged and within success_error_m of the truth from some step to the
+  // end of the run; time_to_converge_s is that step's time (-1: not localized).
+  bool localized = false;
+  double time_to_converge_s = -1;
   double update_ms = 0.0;          // mean filter update time
   int updates = 0;
   double particles_mean = 0.0;

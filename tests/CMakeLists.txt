@@ -26,3 +26,5 @@ doornav_test(core_test
 doornav_test(cli_test SOURCES app/cli_test.cc LIBS doornav_core)
 doornav_test(sim_test SOURCES sim/laser_sim_test.cc sim/simulator_test.cc
   LIBS doornav_sim doornav_opencv)
+doornav_test(localization_test SOURCES localization/particle_filter_test.cc
+  localization/door_filter_test.cc LIBS doornav_navigation doornav_sim doornav_localization)
