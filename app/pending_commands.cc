@@ -8,9 +8,6 @@ namespace doornav::app {
 void AddMapCommand(CLI::App* app, Runner* run) {
   AddPendingCommand(app, run, "map", "Build a door map from a run log", "issue 4");
 }
-void AddPlanCommand(CLI::App* app, Runner* run) {
-  AddPendingCommand(app, run, "plan", "Plan a path with door states", "issue 7");
-}
 void AddNavigateCommand(CLI::App* app, Runner* run) {
   AddPendingCommand(app, run, "navigate", "Drive a scenario closed loop", "issue 7");
 }

@@ -10,3 +10,4 @@ endfunction()
 doornav_benchmark(sim_benchmark SOURCES sim_benchmark.cc LIBS doornav_sim)
 doornav_benchmark(localization_benchmark SOURCES localization_benchmark.cc
   LIBS doornav_localization doornav_sim)
+doornav_benchmark(planning_benchmark SOURCES planning_benchmark.cc LIBS doornav_planning)

@@ -1,3 +1,5 @@
-add_library(doornav_planning module.cc)
+find_package(ompl REQUIRED)
+add_library(doornav_planning planner.cc)
 target_include_directories(doornav_planning PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(doornav_planning PUBLIC doornav_core)
+target_include_directories(doornav_planning SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(doornav_planning PUBLIC doornav_core PRIVATE ${OMPL_LIBRARIES} doornav_opencv)

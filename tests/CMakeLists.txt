@@ -28,3 +28,4 @@ doornav_test(sim_test SOURCES sim/laser_sim_test.cc sim/simulator_test.cc
   LIBS doornav_sim doornav_opencv)
 doornav_test(localization_test SOURCES localization/particle_filter_test.cc
   localization/door_filter_test.cc LIBS doornav_navigation doornav_sim doornav_localization)
+doornav_test(planning_test SOURCES planning/planner_test.cc LIBS doornav_planning)
