@@ -8,9 +8,6 @@ namespace doornav::app {
 void AddMapCommand(CLI::App* app, Runner* run) {
   AddPendingCommand(app, run, "map", "Build a door map from a run log", "issue 4");
 }
-void AddNavigateCommand(CLI::App* app, Runner* run) {
-  AddPendingCommand(app, run, "navigate", "Drive a scenario closed loop", "issue 7");
-}
 void AddExperimentCommand(CLI::App* app, Runner* run) {
   AddPendingCommand(app, run, "experiment", "Rerun the paper's experiments", "issue 10");
 }

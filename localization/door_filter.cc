@@ -356,7 +356,7 @@ bool DoorParticleFilter::ObserveDoorFrom(int k, const Frame& frame, double prior
     }
   };
   gather(options_.hinge_match_m, hash_start_, hash_items_, &ends, &n_ends);
-  gather(options_.flush_distance_m, body_start_, body_items_, &bodies, &n_bodies);
+  gather(doors_[k].length_m + options_.hinge_match_m, body_start_, body_items_, &bodies, &n_bodies);
   return MatchDoor(k, frame, prior, ends.data(), n_ends, bodies.data(), n_bodies, angle);
 }
 
@@ -399,6 +399,29 @@ bool DoorParticleFilter::MatchDoor(int k, const Frame& frame, double prior, cons
     const double a = opening(std::atan2(dir.y(), dir.x()));
     if (!in_range(a)) continue;
     best_dist = dist;
+    *angle = a;
+    found = true;
+  }
+  if (found) return true;
+
+  // A leaf seen only in part (its hinge end hidden behind the frame when seen
+  // at a glancing angle): a segment on the leaf's line, running away from
+  // the hinge and lying within the leaf's length.
+  double best_line = options_.flush_distance_m;
+  for (int j = 0; j < n_bodies; ++j) {
+    const ScanSegment& s = segments_[bodies[j]];
+    const double len = s.length();
+    if (len < options_.partial_min_length_fraction * d.length_m) continue;
+    const double gap = PointLineDistance(h, {s.a, s.b});
+    if (gap >= best_line) continue;
+    const double ta = (s.a - h).norm(), tb = (s.b - h).norm();
+    const Vec2& near_end = ta < tb ? s.a : s.b;
+    const Vec2& far_end = ta < tb ? s.b : s.a;
+    if (std::max(ta, tb) > d.length_m + options_.hinge_match_m) continue;
+    const Vec2 dir = far_end - near_end;
+    const double a = opening(std::atan2(dir.y(), dir.x()));
+    if (!in_range(a)) continue;
+    best_line = gap;
     *angle = a;
     found = true;
   }
@@ -481,10 +504,10 @@ void DoorParticleFilter::PrefilterCandidates(const Pose2& robot_T_laser) {
             cand_ends_.push_back(static_cast<int>(2 * si + end));
           }
         }
-        if (sg.length() > d.length_m) {
+        {
           const double slack = r + std::max(sg.a.norm(), sg.b.norm()) * dtheta;
           if (PointSegmentDistance(d.hinge, {to_map(sg.a), to_map(sg.b)}) <=
-              options_.flush_distance_m + options_.hinge_match_m + slack) {
+              d.length_m + options_.hinge_match_m + slack) {
             cand_bodies_.push_back(static_cast<int>(si));
           }
         }

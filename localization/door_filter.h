@@ -32,13 +32,16 @@ struct DoorFilterOptions {
   double min_length_fraction = 0.6;
   double max_length_fraction = 1.25;
   double range_margin_rad = 0.15;
+  // A leaf seen in part (hinge end hidden): a segment at least this fraction
+  // of the leaf long, on the leaf's line and within its length.
+  double partial_min_length_fraction = 0.3;
   // The fallback for doors flush with a wall: a segment longer than the leaf
   // passing within flush_distance_m of the hinge.
   double flush_distance_m = 0.05;
   // Standard deviation of an angle observation from a segment.
   double observation_sigma_rad = 0.05;
   // Doors farther than this from a particle are not looked for in the scan.
-  double observation_range_m = 6.0;
+  double observation_range_m = 8.0;
   // Beams whose static log-likelihood is within this of its maximum (an
   // endpoint within ~3 cm of a wall at sigma_hit 0.1 m) skip the door terms.
   double skip_door_below_max = 0.05;

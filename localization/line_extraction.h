@@ -23,7 +23,10 @@ struct LineExtractionOptions {
   // Consecutive points farther apart than max(gap_m, gap_factor * range *
   // angle_increment) start a new polyline (an occlusion or a doorway).
   double gap_m = 0.15;
-  double gap_factor = 4.0;
+  // Adaptive breakpoints (Borges & Aldon 2004): points along a wall seen at
+  // an incidence of lambda are r dphi / sin(lambda) apart; 11.5 = 1 / sin(5
+  // deg) keeps walls down to 5 deg incidence in one run.
+  double gap_factor = 11.5;
   int min_points = 4;
   double min_length_m = 0.15;
 };

@@ -218,34 +218,36 @@ def corridor_scenarios(doors):
 # room-two-doors: the Fig. 11 world.
 # --------------------------------------------------------------------------
 def room_two_doors():
-    g = Grid(-1.0, -1.0, 17.0, 10.0)
+    g = Grid(-1.0, -1.0, 21.0, 10.0)
     W = 2.0
-    g.rect(0, 0, 16, W, FREE)                 # corridor
+    L = 20.0
+    g.rect(0, 0, L, W, FREE)                  # corridor
     g.rect(1.0, W + WALL, 15.0, 8.0, FREE)    # the room
-    g.rect(-WALL, -WALL, 16 + WALL, 0, OCC)   # south wall
+    g.rect(-WALL, -WALL, L + WALL, 0, OCC)    # south wall
     g.rect(-WALL, -WALL, 0, W + WALL, OCC)    # west end
-    g.rect(16, -WALL, 16 + WALL, W + WALL, OCC)
-    g.rect(-WALL, W, 16 + WALL, W + WALL, OCC)  # corridor / room wall
+    g.rect(L, -WALL, L + WALL, W + WALL, OCC)  # east end
+    g.rect(-WALL, W, L + WALL, W + WALL, OCC)  # corridor / room wall
     g.rect(1.0 - WALL, W, 1.0, 8.0 + WALL, OCC)
     g.rect(15.0, W, 15.0 + WALL, 8.0 + WALL, OCC)
     g.rect(1.0 - WALL, 8.0, 15.0 + WALL, 8.0 + WALL, OCC)
     for r in [(2.0, 6.5, 4.0, 7.5), (6.0, 4.0, 8.5, 5.0), (12.5, 6.8, 14.5, 7.9),
-              (1.0, 3.5, 1.6, 5.5)]:
+              (1.0, 3.5, 1.6, 5.5), (17.0, 0.0, 18.0, 0.4)]:
         g.rect(*r, OCC)
-    left, gl = wall_door("left", W, +1, 3.5, 0.9, "left", "room")
-    right, gr = wall_door("right", W, +1, 12.4, 0.9, "right", "room")
+    left, gl = wall_door("left", W, +1, 3.5, 1.0, "left", "room")
+    right, gr = wall_door("right", W, +1, 12.5, 1.0, "right", "room")
     for gx0, gx1 in (gl, gr):
         g.rect(gx0, W, gx1, W + WALL, FREE)
     g.save("room-two-doors")
     s = {"name": "room-two-doors",
          "description": ("Fig. 11: a room reachable through two doors, the left open and "
-                         "the right closed. The robot starts in the corridor; subgoal 1 is "
-                         "inside the room, goal 2 at the corridor's west end. Ignoring door "
-                         "states sends the robot to the closed right door."),
+                         "the right closed. The robot starts in the corridor nearer the right "
+                         "door; subgoal 1 is inside the room, goal 2 at the corridor's west "
+                         "end. Ignoring door states sends the robot to the closed right door "
+                         "first, and back."),
          "map": "room-two-doors.yaml",
-         "doors": [dict(left, angle=open_angle(left, 0.85)), dict(right, angle=0.0)],
-         "robot": {"start": [14.5, 1.0, math.pi], "radius": 0.3, "speed": 0.5},
-         "goals": [[11.0, 5.5, HALF_PI], [1.0, 1.0, math.pi]],
+         "doors": [dict(left, angle=round(HALF_PI, 4)), dict(right, angle=0.0)],
+         "robot": {"start": [9.5, 1.0, 0.0], "radius": 0.3, "speed": 0.5},
+         "goals": [[8.5, 5.5, HALF_PI], [1.0, 1.0, math.pi]],
          "laser": laser(), "odometry_noise": [0.05, 0.01, 0.05, 0.01], "seed": 1}
     write_json("room-two-doors.scenario.json", s)
 

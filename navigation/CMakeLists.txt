@@ -1,4 +1,4 @@
-add_library(doornav_navigation localization_run.cc)
+add_library(doornav_navigation localization_run.cc session.cc)
 target_include_directories(doornav_navigation PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(doornav_navigation PUBLIC doornav_core doornav_sim doornav_localization
   doornav_mapping doornav_planning)

@@ -70,9 +70,9 @@ CollisionModel::CollisionModel(const OccupancyGrid& grid, const std::vector<Door
   for (int y = 0; y < grid.height(); ++y) {
     for (int x = 0; x < grid.width(); ++x) {
       // Centre to the nearest obstacle cell's centre, less half a cell to its
-      // face, less half a cell diagonal for a query anywhere in this cell.
+      // face (Clearance() subtracts the query's offset from the centre).
       clearance_[static_cast<size_t>(y) * grid.width() + x] =
-          static_cast<float>(dist.at<float>(y, x) * res - res * (0.5 + M_SQRT1_2));
+          static_cast<float>(dist.at<float>(y, x) * res - 0.5 * res);
     }
   }
   SetDoors({}, DoorPolicy::kOptimistic, true);
@@ -114,7 +114,9 @@ bool CollisionModel::InBounds(const Vec2& p) const { return grid_.ContainsWorld(
 double CollisionModel::Clearance(const Vec2& p) const {
   const CellIndex c = grid_.WorldToCell(p);
   if (!grid_.InBounds(c)) return -1.0;
-  return clearance_[grid_.Index(c)];
+  // Distance fields are 1-Lipschitz: the clearance at p is at least the
+  // centre's less p's offset from the centre (exact at the centre).
+  return clearance_[grid_.Index(c)] - (p - grid_.CellToWorld(c)).norm();
 }
 
 bool CollisionModel::ValidIgnoringDoors(const Vec2& p) const { return Clearance(p) >= need_m_; }
@@ -124,6 +126,10 @@ bool CollisionModel::Valid(const Vec2& p) const {
   const double need = need_m_ + options_.leaf_half_thickness_m;
   for (const Segment& s : obstacle_segments_) {
     if (PointSegmentDistance(p, s) < need) return false;
+  }
+  const double need2 = need_m_ * need_m_;
+  for (const Vec2& q : points_) {
+    if ((q - p).squaredNorm() < need2) return false;
   }
   return true;
 }
@@ -289,6 +295,7 @@ PlanResult Planner::Plan(const PlanRequest& request) const {
   PlanResult result;
   CollisionModel model = *base_model_;  // the clearance map is computed once
   model.SetDoors(request.doors, request.policy, request.ignore_doors);
+  model.SetObstaclePoints(request.obstacle_points);
   auto finish = [&](PlanStatus s, std::string message) {
     result.status = s;
     result.message = std::move(message);
@@ -300,7 +307,24 @@ PlanResult Planner::Plan(const PlanRequest& request) const {
   };
   std::vector<Pose2> stops = request.via;
   stops.push_back(request.goal);
-  if (!model.Valid(request.start.translation())) {
+  Vec2 start = request.start.translation();
+  if (!model.Valid(start) && model.InBounds(start)) {
+    // A robot that stands a little inside the planner's safety margin (in a
+    // tight doorway, say) plans from the nearest free point within 0.25 m.
+    double best = 1e9;
+    const double res = grid_.resolution() / 2;
+    for (double dy = -0.25; dy <= 0.25; dy += res) {
+      for (double dx = -0.25; dx <= 0.25; dx += res) {
+        const Vec2 q = start + Vec2(dx, dy);
+        const double d = std::hypot(dx, dy);
+        if (d < best && d <= 0.25 && model.Valid(q)) {
+          best = d;
+          start = q;
+        }
+      }
+    }
+  }
+  if (!model.Valid(start)) {
     return finish(PlanStatus::kInvalidStart,
                   model.InBounds(request.start.translation()) ? "start is in collision"
                                                               : "start is outside the map");
@@ -321,7 +345,8 @@ PlanResult Planner::Plan(const PlanRequest& request) const {
     }
   }
   std::vector<Vec2> joined{request.start.translation()};
-  Vec2 from = request.start.translation();
+  if ((start - request.start.translation()).norm() > 1e-9) joined.push_back(start);
+  Vec2 from = start;
   for (size_t i = 0; i < stops.size(); ++i) {
     const Vec2 to = stops[i].translation();
     result.failed_leg = static_cast<int>(i);
@@ -357,13 +382,37 @@ PlanResult Planner::Plan(const PlanRequest& request) const {
 }
 
 bool Planner::PathValid(const std::vector<Pose2>& path, const std::vector<DoorBelief>& doors,
-                        DoorPolicy policy, bool ignore_doors) const {
+                        DoorPolicy policy, bool ignore_doors,
+                        const std::vector<Vec2>& obstacle_points) const {
   CollisionModel model = *base_model_;
   model.SetDoors(doors, policy, ignore_doors);
+  model.SetObstaclePoints(obstacle_points);
   for (size_t i = 1; i < path.size(); ++i) {
     if (!model.SegmentValid(path[i - 1].translation(), path[i].translation())) return false;
   }
   return true;
+}
+
+bool Planner::PathBlockedByDoors(const std::vector<Pose2>& path,
+                                 const std::vector<DoorBelief>& doors, DoorPolicy policy) const {
+  CollisionModel model = *base_model_;
+  model.SetDoors(doors, policy, false);
+  const double need = options_.robot_radius_m + options_.clearance_margin_m +
+                      options_.leaf_half_thickness_m;
+  for (size_t i = 1; i < path.size(); ++i) {
+    const Segment s{path[i - 1].translation(), path[i].translation()};
+    for (const Segment& leaf : model.door_obstacles()) {
+      // Segment-to-segment distance: zero if they cross, else the least of
+      // the four end-point distances.
+      const double d =
+          SegmentIntersection(s, leaf)
+              ? 0.0
+              : std::min({PointSegmentDistance(s.a, leaf), PointSegmentDistance(s.b, leaf),
+                          PointSegmentDistance(leaf.a, s), PointSegmentDistance(leaf.b, s)});
+      if (d < need) return true;
+    }
+  }
+  return false;
 }
 
 double GridAStarLength(const CollisionModel& m, const Vec2& start, const Vec2& goal,

@@ -30,7 +30,7 @@ struct DoorBelief {
 
 struct PlannerOptions {
   double robot_radius_m = 0.3;
-  double clearance_margin_m = 0.05;  // kept free around the robot disc
+  double clearance_margin_m = 0.08;  // kept free around the robot disc (tracking error)
   // Half a leaf's thickness: leaves are 4 cm boards around their centre line.
   double leaf_half_thickness_m = 0.02;
   double uncertain_std_rad = 0.35;
@@ -49,6 +49,9 @@ struct PlanRequest {
   std::vector<DoorBelief> doors;   // one per door of the map (empty: all unknown)
   DoorPolicy policy = DoorPolicy::kOptimistic;
   bool ignore_doors = false;       // plan on the static map alone (Fig. 11, left)
+  // Points the robot's laser found in its way (a closed door it did not know
+  // about, a person): obstacles for this plan.
+  std::vector<Vec2> obstacle_points;
 };
 
 struct PlanResult {
@@ -71,6 +74,7 @@ class CollisionModel {
 
   // Sets which door leaves block, from beliefs (aligned with doors()).
   void SetDoors(const std::vector<DoorBelief>& beliefs, DoorPolicy policy, bool ignore_doors);
+  void SetObstaclePoints(std::vector<Vec2> points) { points_ = std::move(points); }
 
   bool InBounds(const Vec2& p) const;
   bool Valid(const Vec2& p) const;
@@ -96,6 +100,7 @@ class CollisionModel {
   std::vector<float> clearance_;
   std::vector<Segment> obstacle_segments_;
   std::vector<int> obstacle_owner_;
+  std::vector<Vec2> points_;
   double need_m_ = 0.35;
 };
 
@@ -115,9 +120,14 @@ class Planner {
 
   // Whether a path is still free under new beliefs (for replanning).
   bool PathValid(const std::vector<Pose2>& path, const std::vector<DoorBelief>& doors,
-                 DoorPolicy policy, bool ignore_doors) const;
+                 DoorPolicy policy, bool ignore_doors,
+                 const std::vector<Vec2>& obstacle_points = {}) const;
 
   const PlannerOptions& options() const { return options_; }
+  // Whether a door leaf the beliefs make an obstacle crosses the path (the
+  // static map is not checked: the path was planned on it).
+  bool PathBlockedByDoors(const std::vector<Pose2>& path, const std::vector<DoorBelief>& doors,
+                          DoorPolicy policy) const;
   const std::vector<Door>& doors() const { return doors_; }
   // The collision model with no door leaves (the static map alone).
   const CollisionModel& static_model() const { return *base_model_; }

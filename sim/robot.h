@@ -32,7 +32,7 @@ class CollisionChecker {
 // steers to a point a lookahead ahead on the path, turns on the spot when
 // that point is far off its heading, and slows down near the end.
 struct RouteFollowerOptions {
-  double lookahead_m = 0.5;
+  double lookahead_m = 0.35;
   double max_angular_radps = 1.5;
   double turn_in_place_rad = 1.0;   // heading error above which it stops and turns
   double goal_tolerance_m = 0.1;
@@ -47,6 +47,8 @@ class RouteFollower {
   bool done() const { return done_; }
   void Reset(std::vector<Vec2> waypoints);
   const std::vector<Vec2>& waypoints() const { return waypoints_; }
+  // Index of the waypoint that starts the segment being followed.
+  size_t segment() const { return segment_; }
 
  private:
   std::vector<Vec2> waypoints_;

@@ -29,3 +29,4 @@ doornav_test(sim_test SOURCES sim/laser_sim_test.cc sim/simulator_test.cc
 doornav_test(localization_test SOURCES localization/particle_filter_test.cc
   localization/door_filter_test.cc LIBS doornav_navigation doornav_sim doornav_localization)
 doornav_test(planning_test SOURCES planning/planner_test.cc LIBS doornav_planning)
+doornav_test(navigation_test SOURCES navigation/session_test.cc LIBS doornav_navigation)
