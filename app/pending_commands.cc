@@ -11,8 +11,5 @@ void AddMapCommand(CLI::App* app, Runner* run) {
 void AddExperimentCommand(CLI::App* app, Runner* run) {
   AddPendingCommand(app, run, "experiment", "Rerun the paper's experiments", "issue 10");
 }
-void AddServeCommand(CLI::App* app, Runner* run) {
-  AddPendingCommand(app, run, "serve", "Serve the HTTP API and web viewer", "issue 8");
-}
 
 }  // namespace doornav::app

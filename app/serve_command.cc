@@ -1,0 +1,112 @@
+// `doornav serve`: the live session behind the HTTP API and the web viewer.
+
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <thread>
+
+#include "app/command.h"
+#include "core/error.h"
+#include "core/ros_map.h"
+#include "core/scenario.h"
+#include "navigation/session.h"
+#include "server/http_server.h"
+#include "server/session_runner.h"
+
+namespace doornav::app {
+namespace {
+
+std::atomic<bool> g_stop{false};
+void OnSignal(int) { g_stop = true; }
+
+struct ServeArgs {
+  std::string scenario;
+  std::string bind = "127.0.0.1";
+  int port = 8080;
+  std::string token;
+  std::string web_dir;
+  double speed = 1.0;
+  int particles = 3000;
+  bool ignore_doors = false;
+  int64_t seed = -1;
+};
+
+// The shipped worlds and the viewer live in the repository; a build finds
+// them there (DOORNAV_SOURCE_DIR), or under $DOORNAV_HOME when set.
+std::string Shipped(const std::string& relative) {
+  if (const char* home = std::getenv("DOORNAV_HOME")) return std::string(home) + "/" + relative;
+  if (std::filesystem::exists(relative)) return relative;
+  return std::string(DOORNAV_SOURCE_DIR) + "/" + relative;
+}
+
+int RunServe(const ServeArgs& args) {
+  const std::string scenario_path =
+      args.scenario.empty() ? Shipped("maps/corridor-partial.scenario.json") : args.scenario;
+  const Scenario scenario = LoadScenario(scenario_path);
+  const RosMap map = LoadRosMap(scenario.map_file);
+  navigation::SessionOptions options;
+  options.particles = args.particles;
+  options.ignore_doors = args.ignore_doors;
+  const uint64_t seed = args.seed >= 0 ? static_cast<uint64_t>(args.seed) : scenario.seed;
+  auto session = std::make_unique<navigation::Session>(scenario, map.grid, options, seed);
+  const localization::LikelihoodField& field = session->filter().field();
+  server::SessionRunner runner(std::move(session), args.speed);
+
+  server::ServerOptions so;
+  so.bind = args.bind;
+  so.port = args.port;
+  so.token = !args.token.empty() ? args.token : (std::getenv("DOORNAV_TOKEN") ? std::getenv("DOORNAV_TOKEN") : "");
+  so.web_dir = args.web_dir.empty() ? Shipped("web") : args.web_dir;
+  so.map_name = scenario.name.empty() ? std::filesystem::path(scenario.map_file).stem().string()
+                                      : scenario.name;
+  so.fleet.map_id = std::filesystem::path(scenario.map_file).stem().string();
+  server::HttpServer http(runner, map.grid, field, so);
+  if (!http.Bind()) {
+    std::fprintf(stderr, "doornav serve: %s\n", http.error().c_str());
+    return 1;
+  }
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  runner.Start();
+  std::printf("doornav serve: http://%s:%d/ (scenario %s)%s\n", so.bind.c_str(), http.port(),
+              scenario_path.c_str(), so.token.empty() ? "" : ", POST needs the token");
+  std::fflush(stdout);
+  std::thread watcher([&] {
+    while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    spdlog::info("stopping");
+    http.Stop();
+  });
+  http.Listen();
+  g_stop = true;
+  watcher.join();
+  runner.Stop();
+  return 0;
+}
+
+}  // namespace
+
+void AddServeCommand(CLI::App* app, Runner* run) {
+  auto args = std::make_shared<ServeArgs>();
+  CLI::App* sub = app->add_subcommand(
+      "serve", "Run a live navigation session in real time behind the HTTP API and web viewer");
+  sub->add_option("scenario", args->scenario,
+                  "Scenario JSON (default: the shipped maps/corridor-partial.scenario.json)");
+  sub->add_option("--bind", args->bind, "Address to listen on (default 127.0.0.1: this machine only)");
+  sub->add_option("--port", args->port, "Port (0: any free port, printed at start)")
+      ->check(CLI::Range(0, 65535));
+  sub->add_option("--token", args->token,
+                  "Require 'Authorization: Bearer TOKEN' on every POST (or set DOORNAV_TOKEN)");
+  sub->add_option("--web", args->web_dir, "Folder of the web viewer (default: the shipped web/)");
+  sub->add_option("--speed", args->speed, "Simulated seconds per second")->check(CLI::Range(0.1, 20.0));
+  sub->add_option("--particles", args->particles, "Filter particles")->check(CLI::Range(100, 100000));
+  sub->add_flag("--ignore-doors", args->ignore_doors, "Plan without door states");
+  sub->add_option("--seed", args->seed, "Seed (default: the scenario's)");
+  sub->callback([run, args] { *run = [args] { return RunServe(*args); }; });
+}
+
+}  // namespace doornav::app

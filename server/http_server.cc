@@ -1,0 +1,345 @@
+#include "server/http_server.h"
+
+#include <httplib.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <thread>
+
+#include "core/error.h"
+#include "core/json_io.h"
+
+namespace doornav::server {
+
+namespace {
+
+void SendError(httplib::Response& res, int status, const std::string& code,
+               const std::string& message) {
+  res.status = status;
+  res.set_content(json{{"error", {{"code", code}, {"message", message}}}}.dump(),
+                  "application/json");
+}
+
+void SendJson(httplib::Response& res, const json& j) { res.set_content(j.dump(), "application/json"); }
+
+// The route pattern a request path belongs to, for the metrics' labels.
+std::string RouteOf(const std::string& path) {
+  static const char* kRoutes[] = {"/api/health", "/api/state", "/api/map", "/api/map.png",
+                                  "/api/doors", "/api/pose", "/api/particles", "/api/path",
+                                  "/api/goal", "/api/events", "/metrics", "/api/openapi.json",
+                                  "/api/fleet/vda5050/state", "/api/fleet/rmf/doors", "/"};
+  for (const char* r : kRoutes) {
+    if (path == r) return r;
+  }
+  if (path.rfind("/api/doors/", 0) == 0) return "/api/doors/{id}";
+  if (path.rfind("/api/", 0) == 0) return "other";
+  return "static";
+}
+
+Pose2 PoseFromBody(const json& v, const std::string& where) {
+  if (!v.is_array() || v.size() < 2 || v.size() > 3) {
+    throw InputError(where + ": must be [x, y, theta]");
+  }
+  for (const json& x : v) {
+    if (!x.is_number()) throw InputError(where + ": must hold numbers");
+  }
+  const double th = v.size() == 3 ? v[2].get<double>() : 0.0;
+  if (!std::isfinite(v[0].get<double>()) || !std::isfinite(v[1].get<double>()) || !std::isfinite(th)) {
+    throw InputError(where + ": must be finite");
+  }
+  return {v[0].get<double>(), v[1].get<double>(), NormalizeAngle(th)};
+}
+
+}  // namespace
+
+HttpServer::HttpServer(SessionRunner& runner, const OccupancyGrid& grid,
+                       const localization::LikelihoodField& field, ServerOptions options)
+    : runner_(runner),
+      grid_(grid),
+      field_(field),
+      options_(std::move(options)),
+      svr_(std::make_unique<httplib::Server>()) {
+  static_map_png_ = MapPng(grid_, nullptr, false);
+  // SSE clients each hold a worker while connected: a generous pool.
+  svr_->new_task_queue = [] { return new httplib::ThreadPool(96); };
+  svr_->set_payload_max_length(options_.max_body_bytes);
+  svr_->set_keep_alive_max_count(1000);
+  Routes();
+}
+
+HttpServer::~HttpServer() { Stop(); }
+
+bool HttpServer::Bind() {
+  if (options_.port == 0) {
+    port_ = svr_->bind_to_any_port(options_.bind);
+    if (port_ <= 0) {
+      error_ = "cannot bind " + options_.bind;
+      return false;
+    }
+  } else {
+    if (!svr_->bind_to_port(options_.bind, options_.port)) {
+      error_ = "cannot bind " + options_.bind + ":" + std::to_string(options_.port) +
+               " (in use, or not an address of this machine)";
+      return false;
+    }
+    port_ = options_.port;
+  }
+  return true;
+}
+
+void HttpServer::Listen() { svr_->listen_after_bind(); }
+
+void HttpServer::Stop() {
+  stopping_ = true;
+  if (svr_) svr_->stop();
+}
+
+void HttpServer::Count(const std::string& route, int status) {
+  std::lock_guard<std::mutex> lock(metrics_mutex_);
+  ++requests_[{route, status}];
+}
+
+std::string HttpServer::Metrics() const {
+  const auto p = runner_.Latest();
+  const navigation::SessionSnapshot& s = *p->snapshot;
+  std::ostringstream out;
+  auto gauge = [&](const char* name, const char* help, double v) {
+    out << "# HELP " << name << " " << help << "\n# TYPE " << name << " gauge\n"
+        << name << " " << v << "\n";
+  };
+  auto counter = [&](const char* name, const char* help, double v) {
+    out << "# HELP " << name << " " << help << "\n# TYPE " << name << " counter\n"
+        << name << " " << v << "\n";
+  };
+  counter("doornav_session_steps_total", "Session steps (laser periods) run.",
+          static_cast<double>(runner_.steps()));
+  gauge("doornav_session_step_ms", "Wall time of the last session step in milliseconds.",
+        runner_.step_ms());
+  gauge("doornav_sim_time_seconds", "Simulated time of the session.", s.t_s);
+  counter("doornav_filter_updates_total", "Door-aware filter updates.",
+          static_cast<double>(s.filter_updates));
+  gauge("doornav_filter_update_ms", "Duration of the last filter update in milliseconds.",
+        s.update_ms);
+  gauge("doornav_particles", "Particles in the filter.", s.particle_count);
+  gauge("doornav_pose_converged", "1 when the pose estimate has converged.", s.estimate.converged);
+  counter("doornav_plans_total", "Planner runs.", static_cast<double>(s.plans));
+  gauge("doornav_planner_ms", "Duration of the last plan in milliseconds.", s.plan_ms);
+  counter("doornav_replans_total", "Replans while driving.", s.replans);
+  counter("doornav_collisions_total", "Collisions of the simulated robot.", s.collisions);
+  gauge("doornav_sse_clients", "Connected Server-Sent Events clients.", sse_clients_.load());
+  out << "# HELP doornav_http_requests_total HTTP requests by route and status.\n"
+      << "# TYPE doornav_http_requests_total counter\n";
+  std::lock_guard<std::mutex> lock(metrics_mutex_);
+  for (const auto& [key, n] : requests_) {
+    out << "doornav_http_requests_total{route=\"" << key.first << "\",status=\"" << key.second
+        << "\"} " << n << "\n";
+  }
+  return out.str();
+}
+
+void HttpServer::Routes() {
+  httplib::Server& s = *svr_;
+  if (!options_.web_dir.empty() && !s.set_mount_point("/", options_.web_dir)) {
+    spdlog::warn("web viewer folder {} not found: GET / will answer 404", options_.web_dir);
+  }
+  s.set_logger([this](const httplib::Request& req, const httplib::Response& res) {
+    Count(RouteOf(req.path), res.status);
+  });
+  s.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+    if (!res.body.empty()) return;
+    const int st = res.status;
+    const std::string code = st == 404 ? "not_found" : st == 413 ? "payload_too_large"
+                             : st == 405 ? "method_not_allowed" : "error";
+    SendError(res, st, code, st == 404 ? "no route " + req.path
+                             : st == 413 ? "request body over the size limit"
+                                         : "request failed");
+  });
+  s.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
+    std::string what = "internal error";
+    try {
+      std::rethrow_exception(ep);
+    } catch (const std::exception& e) {
+      what = e.what();
+    } catch (...) {
+    }
+    SendError(res, 500, "internal", what);
+  });
+  // Every POST needs the token when one is set.
+  s.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    if (req.method == "POST" && !options_.token.empty() &&
+        req.get_header_value("Authorization") != "Bearer " + options_.token) {
+      SendError(res, 401, "unauthorized", "POST requests need 'Authorization: Bearer <token>'");
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+
+  s.Get("/api/health", [](const httplib::Request&, httplib::Response& res) {
+    SendJson(res, {{"status", "ok"}});
+  });
+  s.Get("/api/state", [this](const httplib::Request&, httplib::Response& res) {
+    res.set_content(runner_.Latest()->state_json, "application/json");
+  });
+  s.Get("/api/map", [this](const httplib::Request&, httplib::Response& res) {
+    SendJson(res, MapJson(grid_, options_.map_name));
+  });
+  s.Get("/api/map.png", [this](const httplib::Request& req, httplib::Response& res) {
+    const auto p = runner_.Latest();
+    if (req.get_param_value("likelihood") == "1") {
+      res.set_content(LikelihoodPng(grid_, field_, *p->snapshot), "image/png");
+    } else if (req.get_param_value("doors") == "1") {
+      res.set_content(MapPng(grid_, p->snapshot.get(), true), "image/png");
+    } else {
+      res.set_content(static_map_png_, "image/png");
+    }
+    res.set_header("Cache-Control", "no-cache");
+  });
+  s.Get("/api/doors", [this](const httplib::Request&, httplib::Response& res) {
+    SendJson(res, DoorsJson(*runner_.Latest()->snapshot));
+  });
+  s.Get("/api/pose", [this](const httplib::Request&, httplib::Response& res) {
+    SendJson(res, PoseJson(*runner_.Latest()->snapshot));
+  });
+  s.Get("/api/particles", [this](const httplib::Request& req, httplib::Response& res) {
+    size_t max = 2000;
+    if (req.has_param("max")) {
+      const std::string v = req.get_param_value("max");
+      char* end = nullptr;
+      const long n = std::strtol(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || n < 1 || n > 100000) {
+        return SendError(res, 400, "bad_request", "max must be a whole number in [1, 100000]");
+      }
+      max = static_cast<size_t>(n);
+    }
+    SendJson(res, ParticlesJson(*runner_.Latest()->snapshot, max));
+  });
+  s.Get("/api/path", [this](const httplib::Request&, httplib::Response& res) {
+    SendJson(res, PathJson(*runner_.Latest()->snapshot));
+  });
+  s.Post("/api/goal", [this](const httplib::Request& req, httplib::Response& res) {
+    json body;
+    try {
+      body = json::parse(req.body);
+    } catch (const json::parse_error& e) {
+      return SendError(res, 400, "bad_json", std::string("body is not valid JSON: ") + e.what());
+    }
+    Pose2 goal;
+    std::vector<Pose2> via;
+    try {
+      if (!body.is_object()) throw InputError("body: must be a JSON object");
+      if (!body.contains("goal")) throw InputError("goal: missing");
+      goal = PoseFromBody(body["goal"], "goal");
+      if (body.contains("via")) {
+        if (!body["via"].is_array()) throw InputError("via: must be an array of [x, y, theta]");
+        for (size_t i = 0; i < body["via"].size(); ++i) {
+          via.push_back(PoseFromBody(body["via"][i], "via[" + std::to_string(i) + "]"));
+        }
+      }
+    } catch (const InputError& e) {
+      return SendError(res, 400, "bad_request", e.what());
+    }
+    for (const Pose2& p : via) {
+      if (!grid_.ContainsWorld(p.translation())) {
+        return SendError(res, 422, "invalid_goal", "a via point lies outside the map");
+      }
+    }
+    if (!grid_.ContainsWorld(goal.translation())) {
+      return SendError(res, 422, "invalid_goal", "the goal lies outside the map");
+    }
+    auto fut = runner_.Submit<planning::PlanResult>(
+        [goal, via](navigation::Session& s) { return s.SetGoal(goal, via); });
+    if (fut.wait_for(std::chrono::seconds(15)) != std::future_status::ready) {
+      return SendError(res, 503, "busy", "the session did not answer in time");
+    }
+    const planning::PlanResult r = fut.get();
+    switch (r.status) {
+      case planning::PlanStatus::kSuccess:
+        return SendJson(res, {{"accepted", true}, {"plan", PlanJson(r)}});
+      case planning::PlanStatus::kInvalidGoal:
+        return SendError(res, 422, "invalid_goal", r.message);
+      case planning::PlanStatus::kInvalidStart:
+        return SendError(res, 409, "invalid_start", r.message);
+      case planning::PlanStatus::kNoPath:
+        return SendError(res, 409, "no_path", r.message);
+      case planning::PlanStatus::kBlockedByDoor: {
+        std::string doors;
+        for (const std::string& d : r.blocking_doors) doors += (doors.empty() ? "" : ", ") + d;
+        return SendError(res, 409, "blocked_by_door",
+                         r.message + (doors.empty() ? "" : " (" + doors + ")"));
+      }
+      case planning::PlanStatus::kTimeout:
+        return SendError(res, 503, "planner_timeout", r.message);
+    }
+  });
+  s.Post(R"(/api/doors/([^/]+))", [this](const httplib::Request& req, httplib::Response& res) {
+    const std::string id = req.matches[1];
+    json body;
+    try {
+      body = json::parse(req.body);
+    } catch (const json::parse_error& e) {
+      return SendError(res, 400, "bad_json", std::string("body is not valid JSON: ") + e.what());
+    }
+    if (!body.is_object() || !body.contains("angle") || !body["angle"].is_number() ||
+        !std::isfinite(body["angle"].get<double>())) {
+      return SendError(res, 400, "bad_request", "body must be {\"angle\": radians}");
+    }
+    const double angle = body["angle"].get<double>();
+    auto fut = runner_.Submit<bool>(
+        [id, angle](navigation::Session& s) { return s.CommandDoor(id, angle); });
+    if (fut.wait_for(std::chrono::seconds(5)) != std::future_status::ready) {
+      return SendError(res, 503, "busy", "the session did not answer in time");
+    }
+    if (!fut.get()) return SendError(res, 404, "unknown_door", "no door '" + id + "'");
+    SendJson(res, {{"id", id}, {"commanded_angle", angle}});
+  });
+  s.Get("/api/events", [this](const httplib::Request&, httplib::Response& res) {
+    res.set_header("Cache-Control", "no-cache");
+    res.set_header("X-Accel-Buffering", "no");
+    ++sse_clients_;
+    auto last_seq = std::make_shared<uint64_t>(0);
+    auto last_sent = std::make_shared<std::chrono::steady_clock::time_point>();
+    auto last_any = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
+    res.set_chunked_content_provider(
+        "text/event-stream",
+        [this, last_seq, last_sent, last_any](size_t, httplib::DataSink& sink) {
+          using clock = std::chrono::steady_clock;
+          if (stopping_) return false;
+          // Rate limit: at most sse_rate_hz events a second.
+          const auto min_gap = std::chrono::duration<double>(1.0 / options_.sse_rate_hz);
+          const auto wait = *last_sent + std::chrono::duration_cast<clock::duration>(min_gap) - clock::now();
+          if (wait > clock::duration::zero()) std::this_thread::sleep_for(wait);
+          const auto p = runner_.WaitNewer(*last_seq, 0.5);
+          if (stopping_) return false;
+          if (p && p->snapshot->sequence > *last_seq) {
+            *last_seq = p->snapshot->sequence;
+            *last_sent = *last_any = clock::now();
+            const std::string msg = "event: state\nid: " + std::to_string(*last_seq) + "\ndata: " +
+                                    p->state_json + "\n\n";
+            return sink.write(msg.data(), msg.size());
+          }
+          if (clock::now() - *last_any > std::chrono::duration<double>(options_.heartbeat_s)) {
+            *last_any = clock::now();
+            static const std::string beat = ": heartbeat\n\n";
+            return sink.write(beat.data(), beat.size());
+          }
+          return sink.is_writable();
+        },
+        [this](bool) { --sse_clients_; });
+  });
+  s.Get("/metrics", [this](const httplib::Request&, httplib::Response& res) {
+    res.set_content(Metrics(), "text/plain; version=0.0.4");
+  });
+  s.Get("/api/openapi.json", [](const httplib::Request&, httplib::Response& res) {
+    SendJson(res, OpenApi());
+  });
+  s.Get("/api/fleet/vda5050/state", [this](const httplib::Request&, httplib::Response& res) {
+    SendJson(res, Vda5050State(*runner_.Latest()->snapshot, options_.fleet, ++vda_header_));
+  });
+  s.Get("/api/fleet/rmf/doors", [this](const httplib::Request&, httplib::Response& res) {
+    SendJson(res, RmfDoors(*runner_.Latest()->snapshot));
+  });
+}
+
+}  // namespace doornav::server
