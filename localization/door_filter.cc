@@ -564,6 +564,12 @@ void DoorParticleFilter::OnWeighted(const LaserScan& scan, const Pose2& robot_T_
   ComputeDoorEstimates();
 }
 
+void DoorParticleFilter::OnStationaryScan(const LaserScan& scan, const Pose2& robot_T_laser,
+                                          double dt_s) {
+  OnPredict(dt_s);
+  OnWeighted(scan, robot_T_laser);
+}
+
 void DoorParticleFilter::ComputeDoorEstimates() {
   const int n = size();
   if (n == 0) return;

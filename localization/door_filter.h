@@ -99,6 +99,9 @@ class DoorParticleFilter : public ParticleFilter {
   void AccumulateLogLikelihood(int begin, int end, double* log_lik) const override;
   void OnWeighted(const LaserScan& scan, const Pose2& robot_T_laser) override;
   void OnResample(const std::vector<int>& parents) override;
+  // While the robot stands, doors are still predicted and observed (their
+  // Kalman filters updated per particle); poses and weights stay as they are.
+  void OnStationaryScan(const LaserScan& scan, const Pose2& robot_T_laser, double dt_s) override;
 
  private:
   template <typename Frame>

@@ -133,8 +133,11 @@ bool ParticleFilter::Update(const Pose2& odom, const LaserScan& scan, const Pose
   const OdometryDelta delta = DecomposeMotion(last_update_odom_, odom);
   const double dtheta = std::abs(AngleDiff(odom.theta, last_update_odom_.theta));
   if (!first && delta.trans < options_.update_min_d_m && dtheta < options_.update_min_a_rad) {
+    OnStationaryScan(scan, robot_T_laser, t_s - last_stationary_t_);
+    last_stationary_t_ = t_s;
     return false;
   }
+  last_stationary_t_ = t_s;
   const auto start = std::chrono::steady_clock::now();
   auto lap = [last = start]() mutable {
     const auto now = std::chrono::steady_clock::now();

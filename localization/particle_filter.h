@@ -138,6 +138,11 @@ class ParticleFilter {
   virtual void AccumulateLogLikelihood(int begin, int end, double* log_lik) const;
   // Called once weights are in (before resampling) with the scan.
   virtual void OnWeighted(const LaserScan& /*scan*/, const Pose2& /*robot_T_laser*/) {}
+  // A scan that arrives before the robot has moved enough for a full update
+  // (the pose filter waits, as amcl does); the derived filter may still use
+  // it, e.g. to follow doors that move while the robot stands.
+  virtual void OnStationaryScan(const LaserScan& /*scan*/, const Pose2& /*robot_T_laser*/,
+                                double /*dt_s*/) {}
   // Resampling picked parents[i] for new particle i (-1: a fresh random one).
   virtual void OnResample(const std::vector<int>& /*parents*/) {}
 
@@ -181,6 +186,7 @@ class ParticleFilter {
   Pose2 last_update_odom_;
   Pose2 odom_;
   double last_update_t_ = 0.0;
+  double last_stationary_t_ = 0.0;
   PoseEstimate estimate_;
   double log_w_slow_ = 0.0, log_w_fast_ = 0.0;
   bool have_avg_ = false;

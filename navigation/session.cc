@@ -53,8 +53,14 @@ Session::Session(const Scenario& scenario, const OccupancyGrid& static_grid,
   trajectory_.push_back(sim_.true_pose());
   last_record_ = sim_.Observe();
   filter_->Update(last_record_.odom, last_record_.scan, last_record_.robot_T_laser, last_record_.t_s);
+  // The session begins with the warm-up turn, goal or not: the filter then
+  // knows the pose and the doors around before anyone asks for a plan.
   warmup_left_rad_ = options.warmup_turn_rad;
   warmed_up_ = warmup_left_rad_ <= 0.0;
+  if (!warmed_up_) {
+    goal_status_ = GoalStatus::kWarmup;
+    goal_message_ = "turning on the spot to localize and see the doors";
+  }
 }
 
 std::vector<planning::DoorBelief> Session::Beliefs() const {
@@ -102,6 +108,13 @@ planning::PlanResult Session::SetGoal(const Pose2& goal, const std::vector<Pose2
     goal_status_ = GoalStatus::kWarmup;
     goal_message_ = "turning on the spot to see the doors before planning";
     planning::PlanResult r = CheckGoal(goal, via);
+    // Shown until the plan after the turn replaces it.
+    path_ = r.status == planning::PlanStatus::kSuccess ? r.path : std::vector<Pose2>{};
+    plan_status_ = planning::PlanStatusName(r.status);
+    if (r.status != planning::PlanStatus::kSuccess) {
+      goal_status_ = GoalStatus::kFailed;
+      goal_message_ = r.message;
+    }
     return r;
   }
   const planning::PlanResult r = PlanFrom(filter_->Estimate().pose);
@@ -211,7 +224,7 @@ void Session::Step() {
   while (done_t + 1e-9 < period) {
     const double h = std::min(dt, period - done_t);
     double v = 0.0, w = 0.0;
-    if (!warmed_up_ && goal_status_ == GoalStatus::kWarmup) {
+    if (!warmed_up_) {
       w = options_.warmup_turn_radps;
     } else if (goal_status_ == GoalStatus::kDriving) {
       // The follower steers by the estimate (carried forward by odometry
@@ -221,7 +234,7 @@ void Session::Step() {
     const Pose2 before = sim_.true_pose();
     sim_.Step(v, w, h);
     driven_m_ += (sim_.true_pose().translation() - before.translation()).norm();
-    if (!warmed_up_ && goal_status_ == GoalStatus::kWarmup) {
+    if (!warmed_up_) {
       warmup_left_rad_ -= std::abs(AngleDiff(sim_.true_pose().theta, before.theta));
     }
     done_t += h;
@@ -234,9 +247,12 @@ void Session::Step() {
 
   if (!warmed_up_ && warmup_left_rad_ <= 0.0) {
     warmed_up_ = true;
-    if (goal_status_ == GoalStatus::kWarmup && goal_) {
+    if (goal_) {
       const std::vector<Pose2> via = via_;
       SetGoal(*goal_, via);
+    } else {
+      goal_status_ = GoalStatus::kIdle;
+      goal_message_.clear();
     }
   }
   if (goal_status_ != GoalStatus::kDriving) return;

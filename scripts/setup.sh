@@ -13,8 +13,8 @@ packages=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libcpp-httplib-dev nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libspdlog-dev
   zlib1g-dev
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
+  # tests and benchmarks (python3-jsonschema validates the VDA 5050 messages)
+  libgtest-dev libgmock-dev libbenchmark-dev python3 python3-jsonschema curl
 )
 
 missing=()

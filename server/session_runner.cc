@@ -77,9 +77,7 @@ void SessionRunner::Loop() {
         std::lock_guard<std::mutex> lock(mutex_);
         pending.swap(commands_);
       }
-      if (pending.empty()) continue;
       for (auto& c : pending) c();
-      Publish();
     }
   }
   // Run what is queued so no handler waits forever.

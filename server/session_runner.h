@@ -44,8 +44,13 @@ class SessionRunner {
   // Runs fn(session) on the session thread; the future holds its result.
   template <typename R>
   std::future<R> Submit(std::function<R(navigation::Session&)> fn) {
-    auto task = std::make_shared<std::packaged_task<R()>>(
-        [this, fn = std::move(fn)] { return fn(*session_); });
+    // The snapshot is republished before the future is ready, so a client
+    // that reads right after its POST sees the command's effect.
+    auto task = std::make_shared<std::packaged_task<R()>>([this, fn = std::move(fn)] {
+      R result = fn(*session_);
+      Publish();
+      return result;
+    });
     std::future<R> f = task->get_future();
     {
       std::lock_guard<std::mutex> lock(mutex_);

@@ -30,3 +30,4 @@ doornav_test(localization_test SOURCES localization/particle_filter_test.cc
   localization/door_filter_test.cc LIBS doornav_navigation doornav_sim doornav_localization)
 doornav_test(planning_test SOURCES planning/planner_test.cc LIBS doornav_planning)
 doornav_test(navigation_test SOURCES navigation/session_test.cc LIBS doornav_navigation)
+doornav_test(server_test SOURCES server/server_test.cc LIBS doornav_server)

@@ -64,7 +64,7 @@ TEST(SessionTest, SnapshotsAreConsistentAndDoorsFollowCommands) {
   Session session(s, map.grid, SessionOptions{}, 3);
   auto first = session.Snapshot();
   ASSERT_EQ(first->doors.size(), 2u);
-  EXPECT_EQ(first->goal_status, GoalStatus::kIdle);
+  EXPECT_EQ(first->goal_status, GoalStatus::kWarmup);  // it turns once at the start
   EXPECT_GT(first->particle_count, 0);
   EXPECT_LE(first->particles.size(), 2000u);
   // Close the open left door: the true angle swings there at 2 rad/s.
