@@ -407,7 +407,7 @@ bool DoorParticleFilter::MatchDoor(int k, const Frame& frame, double prior, cons
   // A leaf seen only in part (its hinge end hidden behind the frame when seen
   // at a glancing angle): a segment on the leaf's line, running away from
   // the hinge and lying within the leaf's length.
-  double best_line = options_.flush_distance_m;
+  double best_line = options_.partial_line_distance_m;
   for (int j = 0; j < n_bodies; ++j) {
     const ScanSegment& s = segments_[bodies[j]];
     const double len = s.length();

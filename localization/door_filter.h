@@ -35,6 +35,9 @@ struct DoorFilterOptions {
   // A leaf seen in part (hinge end hidden): a segment at least this fraction
   // of the leaf long, on the leaf's line and within its length.
   double partial_min_length_fraction = 0.3;
+  // ...whose line passes this close to the hinge (looser than the flush test:
+  // a short piece's line swings with a few centimetres of pose error).
+  double partial_line_distance_m = 0.1;
   // The fallback for doors flush with a wall: a segment longer than the leaf
   // passing within flush_distance_m of the hinge.
   double flush_distance_m = 0.05;

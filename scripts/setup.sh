@@ -15,7 +15,13 @@ packages=(
   zlib1g-dev
   # tests and benchmarks (python3-jsonschema validates the VDA 5050 messages)
   libgtest-dev libgmock-dev libbenchmark-dev python3 python3-jsonschema curl
+  # the browser test: Debian's chromium, driven by npm playwright-core
+  chromium
 )
+
+# Node.js runs the browser test; machines of this kind come with it, a bare
+# Debian gets Debian's.
+if ! command -v node >/dev/null 2>&1; then packages+=(nodejs npm); fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -25,13 +31,20 @@ for p in "${packages[@]}"; do
 done
 
 if ((${#missing[@]} == 0)); then
-  echo "setup: all ${#packages[@]} packages already installed"
-  exit 0
+  echo "setup: all ${#packages[@]} Debian packages already installed"
+else
+  SUDO=""
+  if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+  echo "setup: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-SUDO=""
-if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
-echo "setup: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# playwright-core for the browser test (npm; never a downloaded browser: the
+# test launches Debian's /usr/bin/chromium).
+web_tests="$(dirname "$0")/../tests/web"
+if [[ ! -d "$web_tests/node_modules/playwright-core" ]]; then
+  echo "setup: npm install playwright-core"
+  (cd "$web_tests" && npm install --no-audit --no-fund --loglevel=error)
+fi

@@ -31,3 +31,10 @@ doornav_test(localization_test SOURCES localization/particle_filter_test.cc
 doornav_test(planning_test SOURCES planning/planner_test.cc LIBS doornav_planning)
 doornav_test(navigation_test SOURCES navigation/session_test.cc LIBS doornav_navigation)
 doornav_test(server_test SOURCES server/server_test.cc LIBS doornav_server)
+
+# The browser test (tests/web): Debian chromium driven by npm playwright-core
+# against a real `doornav serve`; screenshots land in build/screenshots.
+find_program(NODE node REQUIRED)
+add_test(NAME web_viewer COMMAND ${NODE} --test ${PROJECT_SOURCE_DIR}/tests/web/viewer.test.mjs)
+set_tests_properties(web_viewer PROPERTIES TIMEOUT 300
+  ENVIRONMENT "DOORNAV_BINARY=$<TARGET_FILE:doornav>;DOORNAV_SCREENSHOT_DIR=${CMAKE_BINARY_DIR}/screenshots")
