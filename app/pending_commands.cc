@@ -5,9 +5,6 @@
 
 namespace doornav::app {
 
-void AddMapCommand(CLI::App* app, Runner* run) {
-  AddPendingCommand(app, run, "map", "Build a door map from a run log", "issue 4");
-}
 void AddExperimentCommand(CLI::App* app, Runner* run) {
   AddPendingCommand(app, run, "experiment", "Rerun the paper's experiments", "issue 10");
 }

@@ -6,6 +6,7 @@ add_library(doornav_core
   geometry.cc
   json_io.cc
   laser_scan.cc
+  line_extraction.cc
   occupancy_grid.cc
   odometry_model.cc
   pgm.cc

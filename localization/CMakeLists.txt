@@ -1,4 +1,4 @@
-add_library(doornav_localization door_filter.cc likelihood_field.cc line_extraction.cc parallel.cc
+add_library(doornav_localization door_filter.cc likelihood_field.cc parallel.cc
   particle_filter.cc)
 target_include_directories(doornav_localization PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(doornav_localization PUBLIC doornav_core Threads::Threads PRIVATE doornav_opencv)

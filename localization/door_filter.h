@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "core/door.h"
-#include "localization/line_extraction.h"
+#include "core/line_extraction.h"
 #include "localization/particle_filter.h"
 
 namespace doornav::localization {

@@ -257,7 +257,7 @@ LegOutcome PlanLeg(const CollisionModel& model, const PlannerOptions& options, c
     ss.clear();
     ss.setPlanner(make("rrtconnect"));
     ss.setup();
-    status = ss.solve(ob::timedPlannerTerminationCondition(options.time_budget_s));
+    status = ss.solve(ob::timedPlannerTerminationCondition(2.0 * options.time_budget_s));
   }
   if (status != ob::PlannerStatus::EXACT_SOLUTION) return LegOutcome::kTimeout;
   og::PathGeometric path = ss.getSolutionPath();

@@ -38,3 +38,4 @@ find_program(NODE node REQUIRED)
 add_test(NAME web_viewer COMMAND ${NODE} --test ${PROJECT_SOURCE_DIR}/tests/web/viewer.test.mjs)
 set_tests_properties(web_viewer PROPERTIES TIMEOUT 300
   ENVIRONMENT "DOORNAV_BINARY=$<TARGET_FILE:doornav>;DOORNAV_SCREENSHOT_DIR=${CMAKE_BINARY_DIR}/screenshots")
+doornav_test(mapping_test SOURCES mapping/door_mapper_test.cc LIBS doornav_mapping doornav_sim)

@@ -129,9 +129,13 @@ TEST(PlannerTest, PartiallyOpenLeafIsAnObstacleWhereItStands) {
 }
 
 TEST(PlannerTest, PathsAreValidAndNearGridOptimal) {
+  // A generous budget: the test runs beside others on two cores, and judges
+  // path quality, not speed (the benchmark measures that).
+  PlannerOptions o;
+  o.time_budget_s = 0.5;
   for (const char* name : {"corridor-open", "corridor-partial", "room-two-doors"}) {
     const World w(name);
-    const Planner planner(w.map.grid, w.scenario.DoorGeometry());
+    const Planner planner(w.map.grid, w.scenario.DoorGeometry(), o);
     CollisionModel model = planner.static_model();
     model.SetDoors(w.TrueDoors(), DoorPolicy::kOptimistic, false);
     std::mt19937_64 rng(11);

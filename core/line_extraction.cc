@@ -1,11 +1,11 @@
-#include "localization/line_extraction.h"
+#include "core/line_extraction.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "core/geometry.h"
 
-namespace doornav::localization {
+namespace doornav {
 
 void LineExtractor::Split(int first, int last) {
   // Iterative Douglas-Peucker on points_[first..last]; vertices_ collects the
@@ -97,4 +97,4 @@ void LineExtractor::Extract(const LaserScan& scan, std::vector<ScanSegment>* out
   }
 }
 
-}  // namespace doornav::localization
+}  // namespace doornav

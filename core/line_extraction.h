@@ -1,12 +1,12 @@
-#ifndef DOORNAV_LOCALIZATION_LINE_EXTRACTION_H_
-#define DOORNAV_LOCALIZATION_LINE_EXTRACTION_H_
+#ifndef DOORNAV_CORE_LINE_EXTRACTION_H_
+#define DOORNAV_CORE_LINE_EXTRACTION_H_
 
 #include <vector>
 
 #include "core/laser_scan.h"
 #include "core/pose2.h"
 
-namespace doornav::localization {
+namespace doornav {
 
 // A line segment found in a scan, in the laser frame, from the first to the
 // last of its points in beam order.
@@ -51,6 +51,6 @@ class LineExtractor {
   std::vector<std::pair<int, int>> stack_;
 };
 
-}  // namespace doornav::localization
+}  // namespace doornav
 
-#endif  // DOORNAV_LOCALIZATION_LINE_EXTRACTION_H_
+#endif  // DOORNAV_CORE_LINE_EXTRACTION_H_

@@ -1,0 +1,119 @@
+#ifndef DOORNAV_MAPPING_DOOR_MAPPER_H_
+#define DOORNAV_MAPPING_DOOR_MAPPER_H_
+
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/door.h"
+#include "core/laser_scan.h"
+#include "core/line_extraction.h"
+#include "core/occupancy_grid.h"
+#include "core/pose2.h"
+
+namespace doornav::mapping {
+
+// Every threshold of the mapper (paper Sec. III leaves the values open; these
+// are ours, see the README).
+struct MapperOptions {
+  double resolution_m = 0.05;
+  // Inverse sensor model, log-odds per observation; clamped to +-clamp.
+  double hit_log_odds = 0.85;
+  double miss_log_odds = -0.6;
+  double clamp_log_odds = 2.0;
+  // Max-range beams clear this far, and never mark.
+  double max_range_clear_m = 10.0;
+  // Transient: the cell's occupancy probability once fell below this, with
+  // all 8 neighbours below it too (registration errors near walls do not
+  // make walls transient). Seen-occupied: it once rose above the other.
+  double low_probability = 0.2;
+  double high_probability = 0.8;
+  // Proximity clustering, Eq. (1).
+  double cluster_eps_m = 0.08;
+  // Candidate lines, Eq. (2): point pairs farther apart than delta.
+  double min_line_m = 0.3;
+  // A cluster whose candidate lines differ by more than this is no line.
+  double max_line_angle_rad = 0.25;
+  int min_cluster_points = 6;
+  // Potential door leaves: mean segments with length in [lambda_min, lambda_max].
+  double leaf_min_m = 0.5;
+  double leaf_max_m = 1.2;
+  // Door extraction: end points this close share a hinge; leaves at least
+  // this far apart in angle are distinguishable; at most ~170 deg of rotation
+  // (the paper: 180 deg; a leaf and the wall it closes against meet at a
+  // hinge at 180 deg, so the bound is kept a little below).
+  double hinge_match_m = 0.15;
+  double min_angle_diff_rad = 0.35;
+  double max_rotation_rad = 2.97;
+  // Seen-occupied cells that turned free are collected over this many scans.
+  int freed_window_scans = 30;
+  // Beyond the paper: leaf-length segments of the scans' own polygons (static
+  // measurements too) may supply a door's second angle, when they end at a
+  // hinge that a dynamic candidate found. A door that opens into a room the
+  // robot had never seen is otherwise found only when it moves again.
+  bool use_scan_segments = true;
+  // Registration error to mimic: Gaussian noise added to every pose.
+  double pose_noise_xy_m = 0.0;
+  double pose_noise_theta_rad = 0.0;
+  uint64_t seed = 1;
+};
+
+// A line object from one scan: a potential door leaf.
+struct LeafCandidate {
+  Vec2 a, b;
+  int scan = 0;
+};
+
+struct MapperStats {
+  int scans = 0;
+  long dynamic_points = 0;       // in transient cells
+  long freed_points = 0;         // seen-occupied cells that became free
+  int leaf_candidates = 0;
+};
+
+// Occupancy-grid mapping with known poses that detects doors (Sec. III):
+// transient and seen-occupied cell attributes classify measurements as
+// dynamic; dynamic points are clustered (Eq. 1), fitted with lines (Eq. 2)
+// and kept as potential door leaves; leaves whose end points meet at a common
+// hinge and that are seen at distinguishable angles become doors, which are
+// then cut out of the grid (hinge cells stay).
+class DoorMapper {
+ public:
+  // The grid covers [min_corner, max_corner] (metres, map frame).
+  DoorMapper(const Vec2& min_corner, const Vec2& max_corner, const MapperOptions& options = {});
+
+  // Integrates one scan taken from map_T_laser.
+  void AddScan(const Pose2& map_T_laser, const LaserScan& scan);
+
+  // Doors found so far (extraction runs on the candidates collected).
+  std::vector<Door> ExtractDoors() const;
+
+  // The static grid with the doors' leaves removed (hinges kept) and the doors.
+  DoorMap Finish() const;
+
+  const OccupancyGrid& grid() const { return grid_; }
+  const std::vector<LeafCandidate>& candidates() const { return candidates_; }
+  const MapperStats& stats() const { return stats_; }
+  const MapperOptions& options() const { return options_; }
+
+ private:
+  void UpdateCell(int index, float delta, std::vector<int>* went_low);
+  void FindLines(const std::vector<Vec2>& points, int scan);
+  double ClosedScore(const Vec2& hinge, double heading, double length) const;
+
+  MapperOptions options_;
+  LineExtractor extractor_;
+  OccupancyGrid grid_;
+  std::vector<uint8_t> flags_;          // kTransient | kSeenOccupied | kReported
+  std::vector<float> sum_x_, sum_y_;    // mean hit point per cell
+  std::vector<uint16_t> hits_;
+  std::vector<LeafCandidate> candidates_;
+  std::vector<LeafCandidate> scan_segments_;  // leaf-length polygon edges of every scan
+  std::vector<std::pair<Vec2, int>> freed_;  // point, scan
+  std::mt19937_64 rng_;
+  MapperStats stats_;
+};
+
+}  // namespace doornav::mapping
+
+#endif  // DOORNAV_MAPPING_DOOR_MAPPER_H_
