@@ -215,6 +215,19 @@ void DoorMapper::FindLines(const std::vector<Vec2>& points, int scan) {
   }
 }
 
+bool DoorMapper::IsWallPiece(const Vec2& hinge_end, const Vec2& far_end) const {
+  // A polygon edge that is a piece of a wall: the wall goes on past its far
+  // end. A leaf ends in free space (the leaf's own cells may be mapped).
+  const Vec2 u = (far_end - hinge_end).normalized();
+  int occupied = 0, seen = 0;
+  for (double s = 0.1; s <= 0.3; s += grid_.resolution()) {
+    const CellState st = grid_.StateAt(far_end + s * u);
+    occupied += st == CellState::kOccupied;
+    seen += st != CellState::kUnknown;
+  }
+  return seen > 0 && occupied * 2 >= seen;
+}
+
 double DoorMapper::ClosedScore(const Vec2& hinge, double heading, double length) const {
   // A closed leaf lines up with its wall: the wall continues behind the hinge
   // and the frame stands just past the free end. Count occupied cells there.
@@ -252,6 +265,7 @@ std::vector<Door> DoorMapper::ExtractDoors() const {
           if ((*ei - *ej).norm() > m) continue;
           const Vec2 hi = ei == &ci.a ? ci.b : ci.a;
           const Vec2 hj = ej == &cj.a ? cj.b : cj.a;
+          if (j >= n && IsWallPiece(*ej, hj)) continue;
           const double ai = std::atan2(hi.y() - ei->y(), hi.x() - ei->x());
           const double aj = std::atan2(hj.y() - ej->y(), hj.x() - ej->x());
           const double diff = std::abs(AngleDiff(ai, aj));
@@ -277,10 +291,13 @@ std::vector<Door> DoorMapper::ExtractDoors() const {
     int count = 0;
     std::vector<LeafCandidate> all = candidates_;
     if (options_.use_scan_segments) all.insert(all.end(), scan_segments_.begin(), scan_segments_.end());
-    for (const LeafCandidate& c : all) {
+    for (size_t ci = 0; ci < all.size(); ++ci) {
+      const LeafCandidate& c = all[ci];
+      const bool from_scan = ci >= candidates_.size();
       for (const Vec2* e : {&c.a, &c.b}) {
         if ((*e - h.p).norm() > m) continue;
         const Vec2 other = e == &c.a ? c.b : c.a;
+        if (from_scan && IsWallPiece(*e, other)) continue;
         h.headings.push_back(std::atan2(other.y() - e->y(), other.x() - e->x()));
         h.lengths.push_back((other - *e).norm());
         sum += *e;

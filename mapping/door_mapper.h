@@ -100,6 +100,7 @@ class DoorMapper {
   void UpdateCell(int index, float delta, std::vector<int>* went_low);
   void FindLines(const std::vector<Vec2>& points, int scan);
   double ClosedScore(const Vec2& hinge, double heading, double length) const;
+  bool IsWallPiece(const Vec2& hinge_end, const Vec2& far_end) const;
 
   MapperOptions options_;
   LineExtractor extractor_;
