@@ -26,10 +26,6 @@ void AddCheckCommand(CLI::App* app, Runner* run);
 // Writes a report atomically to `path` (no-op for an empty path).
 void WriteJsonReport(const std::string& path, const nlohmann::json& report);
 
-// A subcommand that exists in the command line but is not built yet.
-CLI::App* AddPendingCommand(CLI::App* app, Runner* run, const std::string& name,
-                            const std::string& description, const std::string& issue);
-
 }  // namespace doornav::app
 
 #endif  // DOORNAV_APP_COMMAND_H_

@@ -18,19 +18,6 @@ void WriteJsonReport(const std::string& path, const nlohmann::json& report) {
   WriteFileAtomic(path, report.dump(2) + "\n");
 }
 
-CLI::App* AddPendingCommand(CLI::App* app, Runner* run, const std::string& name,
-                            const std::string& description, const std::string& issue) {
-  CLI::App* sub = app->add_subcommand(name, description + " [not built yet]");
-  sub->allow_extras();
-  sub->callback([run, name, issue] {
-    *run = [name, issue] {
-      std::fprintf(stderr, "doornav %s: not built yet (%s)\n", name.c_str(), issue.c_str());
-      return 1;
-    };
-  });
-  return sub;
-}
-
 }  // namespace doornav::app
 
 int main(int argc, char** argv) {

@@ -17,6 +17,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev python3 python3-jsonschema curl
   # the browser test: Debian's chromium, driven by npm playwright-core
   chromium
+  # the experiments' plots
+  gnuplot-nox
 )
 
 # Node.js runs the browser test; machines of this kind come with it, a bare

@@ -93,6 +93,10 @@ std::string RenderPng(const OccupancyGrid& grid, const SceneDrawing& scene,
   Canvas canvas(grid, options);
   const double leaf_px = std::max(2.0, canvas.Metres(kLeafThicknessM) * 1.5);
 
+  for (const SceneDrawing::Polyline& pl : scene.polylines) {
+    const cv::Scalar c(pl.bgr[0], pl.bgr[1], pl.bgr[2]);
+    for (size_t i = 1; i < pl.points.size(); ++i) canvas.Line(pl.points[i - 1], pl.points[i], c, pl.width_px);
+  }
   if (scene.route.size() > 0) {
     Vec2 prev = scene.robot ? scene.robot->translation() : scene.route.front();
     for (const Vec2& p : scene.route) {

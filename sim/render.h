@@ -1,6 +1,7 @@
 #ifndef DOORNAV_SIM_RENDER_H_
 #define DOORNAV_SIM_RENDER_H_
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,6 +35,13 @@ struct SceneDrawing {
   std::vector<Pose2> goals;
   std::optional<Pose2> robot;
   double robot_radius_m = 0.3;
+  // Extra polylines (trajectories) with their BGR colours.
+  struct Polyline {
+    std::vector<Vec2> points;
+    std::array<int, 3> bgr{0, 0, 0};
+    double width_px = 2.0;
+  };
+  std::vector<Polyline> polylines;
 };
 
 // Renders the grid (occupied black, free white, unknown grey) with the scene

@@ -23,7 +23,7 @@ doornav_test(core_test
           core/occupancy_grid_test.cc core/door_test.cc core/ros_map_test.cc
           core/scenario_test.cc core/run_log_test.cc core/carmen_log_test.cc
   LIBS doornav_core doornav_opencv ZLIB::ZLIB)
-doornav_test(cli_test SOURCES app/cli_test.cc LIBS doornav_core)
+doornav_test(cli_test SOURCES app/cli_test.cc app/experiment_test.cc LIBS doornav_core)
 doornav_test(sim_test SOURCES sim/laser_sim_test.cc sim/simulator_test.cc
   LIBS doornav_sim doornav_opencv)
 doornav_test(localization_test SOURCES localization/particle_filter_test.cc
