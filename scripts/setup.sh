@@ -19,6 +19,8 @@ packages=(
   chromium
   # the experiments' plots
   gnuplot-nox
+  # the server's contract and load checks: promtool (Prometheus), wrk
+  prometheus wrk
 )
 
 # Node.js runs the browser test; machines of this kind come with it, a bare
@@ -43,10 +45,11 @@ else
   $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-# playwright-core for the browser test (npm; never a downloaded browser: the
-# test launches Debian's /usr/bin/chromium).
+# npm packages of tests/web: playwright-core for the browser test (never a
+# downloaded browser: the test launches Debian's /usr/bin/chromium) and
+# swagger-cli, which validates the server's OpenAPI description.
 web_tests="$(dirname "$0")/../tests/web"
-if [[ ! -d "$web_tests/node_modules/playwright-core" ]]; then
-  echo "setup: npm install playwright-core"
+if [[ ! -d "$web_tests/node_modules/playwright-core" || ! -d "$web_tests/node_modules/@apidevtools/swagger-cli" ]]; then
+  echo "setup: npm install (tests/web)"
   (cd "$web_tests" && npm install --no-audit --no-fund --loglevel=error)
 fi

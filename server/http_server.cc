@@ -66,6 +66,9 @@ HttpServer::HttpServer(SessionRunner& runner, const OccupancyGrid& grid,
   svr_->new_task_queue = [] { return new httplib::ThreadPool(96); };
   svr_->set_payload_max_length(options_.max_body_bytes);
   svr_->set_keep_alive_max_count(1000);
+  // Small JSON answers on keep-alive connections: without this, Nagle and
+  // delayed ACKs add ~40 ms to many of them.
+  svr_->set_tcp_nodelay(true);
   Routes();
 }
 
@@ -115,17 +118,17 @@ std::string HttpServer::Metrics() const {
   };
   counter("doornav_session_steps_total", "Session steps (laser periods) run.",
           static_cast<double>(runner_.steps()));
-  gauge("doornav_session_step_ms", "Wall time of the last session step in milliseconds.",
-        runner_.step_ms());
+  gauge("doornav_session_step_seconds", "Wall time of the last session step.",
+        runner_.step_ms() / 1000.0);
   gauge("doornav_sim_time_seconds", "Simulated time of the session.", s.t_s);
   counter("doornav_filter_updates_total", "Door-aware filter updates.",
           static_cast<double>(s.filter_updates));
-  gauge("doornav_filter_update_ms", "Duration of the last filter update in milliseconds.",
-        s.update_ms);
+  gauge("doornav_filter_update_seconds", "Duration of the last filter update.",
+        s.update_ms / 1000.0);
   gauge("doornav_particles", "Particles in the filter.", s.particle_count);
   gauge("doornav_pose_converged", "1 when the pose estimate has converged.", s.estimate.converged);
   counter("doornav_plans_total", "Planner runs.", static_cast<double>(s.plans));
-  gauge("doornav_planner_ms", "Duration of the last plan in milliseconds.", s.plan_ms);
+  gauge("doornav_planner_seconds", "Duration of the last plan.", s.plan_ms / 1000.0);
   counter("doornav_replans_total", "Replans while driving.", s.replans);
   counter("doornav_collisions_total", "Collisions of the simulated robot.", s.collisions);
   gauge("doornav_sse_clients", "Connected Server-Sent Events clients.", sse_clients_.load());

@@ -45,7 +45,7 @@ json HttpServer::OpenApi() {
                          {"t", kNumber}});
   const json path = Obj({"waypoints", "status"},
                         {{"waypoints", {{"type", "array"}, {"items", kPose}}},
-                         {"goal", {{"oneOf", {kPose, {{"type", "null"}}}}}},
+                         {"goal", {{"type", "array"}, {"items", kNumber}, {"nullable", true}}},
                          {"via", {{"type", "array"}, {"items", kPose}}},
                          {"status", {{"type", "string"}}},
                          {"plan_status", {{"type", "string"}}},

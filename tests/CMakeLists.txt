@@ -39,3 +39,8 @@ add_test(NAME web_viewer COMMAND ${NODE} --test ${PROJECT_SOURCE_DIR}/tests/web/
 set_tests_properties(web_viewer PROPERTIES TIMEOUT 300
   ENVIRONMENT "DOORNAV_BINARY=$<TARGET_FILE:doornav>;DOORNAV_SCREENSHOT_DIR=${CMAKE_BINARY_DIR}/screenshots")
 doornav_test(mapping_test SOURCES mapping/door_mapper_test.cc LIBS doornav_mapping doornav_sim)
+
+# The server's contracts checked by the real tools (promtool, swagger-cli).
+add_test(NAME server_contracts COMMAND bash ${PROJECT_SOURCE_DIR}/tests/server/contract_test.sh
+  $<TARGET_FILE:doornav> ${PROJECT_SOURCE_DIR})
+set_tests_properties(server_contracts PROPERTIES TIMEOUT 120)

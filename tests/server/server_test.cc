@@ -121,7 +121,7 @@ TEST_F(ServerTest, EveryGetRouteAnswers) {
   EXPECT_NE(escape->status, 200);
   auto metrics = client_->Get("/metrics");
   ASSERT_TRUE(metrics);
-  EXPECT_NE(metrics->body.find("doornav_filter_update_ms"), std::string::npos);
+  EXPECT_NE(metrics->body.find("doornav_filter_update_seconds"), std::string::npos);
   EXPECT_NE(metrics->body.find("doornav_http_requests_total{route=\"/api/state\",status=\"200\"}"),
             std::string::npos);
   const auto rmf = GetJson("/api/fleet/rmf/doors");
