@@ -344,16 +344,18 @@ nlohmann::json Navigation(const ExperimentArgs& /*args*/, const fs::path& dir, s
 
 // ------------------------------------------------------------------- mapping
 nlohmann::json Mapping(const ExperimentArgs& /*args*/, const fs::path& dir, std::string* md) {
-  const Scenario s = LoadScenario(Shipped("maps/corridor-mapping.scenario.json"));
+  nlohmann::json summary;
+  *md += "## Mapping (paper Sec. V-A)\n\nBack and forth, doors changed between the passes, two "
+         "people walking; corridor-mapping and a second world with other door positions "
+         "(office-mapping). Matching: hinge within 0.15 m.\n\n"
+         "| world | pose noise | detectable | matched | missed | false | hinge err | length err | spurious occupied |\n"
+         "|---|---|---|---|---|---|---|---|---|\n";
+  std::string csv = "world,noise_xy_m,noise_theta_rad,detectable,matched,missed,false_doors,hinge_error_m,length_error_m,spurious\n";
+  for (const std::string world : {"corridor-mapping", "office-mapping"}) {
+  const Scenario s = LoadScenario(Shipped("maps/" + world + ".scenario.json"));
   const RosMap truth = LoadRosMap(s.map_file);
   std::vector<LogRecord> log;
   sim::RunScenario(s, truth.grid, s.seed, [&](const LogRecord& r) { log.push_back(r); });
-  nlohmann::json summary;
-  *md += "## Mapping (paper Sec. V-A)\n\ncorridor-mapping: back and forth, doors changed between the "
-         "passes, two people walking. Matching: hinge within 0.15 m.\n\n"
-         "| pose noise | detectable | matched | missed | false | hinge err | length err | spurious occupied |\n"
-         "|---|---|---|---|---|---|---|---|\n";
-  std::string csv = "noise_xy_m,noise_theta_rad,detectable,matched,missed,false_doors,hinge_error_m,length_error_m,spurious\n";
   for (int noisy = 0; noisy < 2; ++noisy) {
     mapping::MapperOptions o;
     if (noisy) {
@@ -400,22 +402,30 @@ nlohmann::json Mapping(const ExperimentArgs& /*args*/, const fs::path& dir, std:
     const double frac = occupied ? double(spurious) / occupied : 0.0;
     const double mm = std::max(1, matched);
     char row[256];
-    std::snprintf(row, sizeof(row), "| %s | %d | %d | %d | %d | %.3f m | %.3f m | %.1f %% |\n",
-                  noisy ? "2 cm, 0.5°" : "none", detectable, matched, detectable - matched, false_doors,
+    std::snprintf(row, sizeof(row), "| %s | %s | %d | %d | %d | %d | %.3f m | %.3f m | %.1f %% |\n",
+                  world.c_str(), noisy ? "2 cm, 0.5°" : "none", detectable, matched, detectable - matched, false_doors,
                   hinge / mm, length / mm, 100 * frac);
     *md += row;
     char line[200];
-    std::snprintf(line, sizeof(line), "%.3f,%.4f,%d,%d,%d,%d,%.4f,%.4f,%.4f\n", o.pose_noise_xy_m,
+    std::snprintf(line, sizeof(line), "%s,%.3f,%.4f,%d,%d,%d,%d,%.4f,%.4f,%.4f\n", world.c_str(), o.pose_noise_xy_m,
                   o.pose_noise_theta_rad, detectable, matched, detectable - matched, false_doors,
                   hinge / mm, length / mm, frac);
     csv += line;
-    summary[noisy ? "noisy" : "exact"] = {{"detectable_doors", detectable}, {"matched", matched},
+    summary[world][noisy ? "noisy" : "exact"] = {{"detectable_doors", detectable}, {"matched", matched},
                                           {"false_doors", false_doors}, {"hinge_error_m", hinge / mm},
                                           {"length_error_m", length / mm}, {"spurious_occupied_fraction", frac}};
-    if (!noisy) WriteFileAtomic((dir / "mapping.png").string(), sim::RenderPng(dm.grid, sim::DoorMapScene(dm)));
+    if (!noisy) {
+      WriteFileAtomic((dir / ("mapping_" + world + ".png")).string(),
+                      sim::RenderPng(dm.grid, sim::DoorMapScene(dm)));
+    }
+  }
   }
   WriteText(dir / "mapping.csv", csv);
-  *md += "\nPaper: every door seen at two distinguishable angles is discovered.\n\n![mapped](mapping.png)\n\n";
+  *md += "\nPaper: every door seen at two distinguishable angles is discovered. Ours finds few: "
+         "most doors give dynamic evidence at one angle only (a door opening into a room never "
+         "seen before leaves no dynamic points at its new angle, and the hinge end of a leaf "
+         "is often hidden by its frame), and people walking the same line repeatedly leave "
+         "occupied traces.\n\n![corridor](mapping_corridor-mapping.png)\n![office](mapping_office-mapping.png)\n\n";
   return summary;
 }
 

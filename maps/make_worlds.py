@@ -252,8 +252,70 @@ def room_two_doors():
     write_json("room-two-doors.scenario.json", s)
 
 
+# --------------------------------------------------------------------------
+# office: a second mapping world with other door positions (20 m x 2.4 m
+# corridor, rooms on both sides, doors swinging either way, people crossing).
+# --------------------------------------------------------------------------
+def office():
+    g = Grid(-1.0, -5.0, 21.0, 7.5)
+    L, W = 20.0, 2.4
+    south_rooms = [0.0, 4.0, 9.0, 14.0, 20.0]
+    north_rooms = [0.0, 6.5, 12.0, 20.0]
+    g.rect(0, 0, L, W, FREE)
+    g.rect(0, -4.1, L, -WALL, FREE)
+    g.rect(0, W + WALL, L, 6.5, FREE)
+    g.rect(-WALL, -4.2, 0, 6.6, OCC)
+    g.rect(L, -4.2, L + WALL, 6.6, OCC)
+    g.rect(-WALL, -4.2, L + WALL, -4.1, OCC)
+    g.rect(-WALL, 6.5, L + WALL, 6.6, OCC)
+    g.rect(0, -WALL, L, 0, OCC)
+    g.rect(0, W, L, W + WALL, OCC)
+    for x in south_rooms[1:-1]:
+        g.rect(x - WALL / 2, -4.1, x + WALL / 2, -WALL, OCC)
+    for x in north_rooms[1:-1]:
+        g.rect(x - WALL / 2, W + WALL, x + WALL / 2, 6.5, OCC)
+    for r in [(0.5, -3.8, 1.5, -2.8), (5.0, -2.0, 6.2, -1.2), (10.5, -3.9, 12.5, -3.3),
+              (15.5, -1.5, 16.3, -0.7), (1.0, 5.2, 3.0, 6.2), (8.0, 3.2, 9.0, 4.4),
+              (15.0, 5.0, 18.0, 6.2)]:
+        g.rect(*r, OCC)
+    spec = [("o1", "south", 1.8, 0.9, "right", "room"),
+            ("o2", "north", 2.5, 1.0, "left", "room"),
+            ("o3", "south", 6.0, 0.8, "left", "corridor"),
+            ("o4", "north", 9.8, 0.9, "right", "room"),
+            ("o5", "south", 11.2, 1.0, "right", "room"),
+            ("o6", "north", 14.5, 0.9, "left", "corridor"),
+            ("o7", "south", 16.5, 0.9, "left", "room")]
+    doors = []
+    for id_, wall, xh, length, hinge_at, swing in spec:
+        wall_y, side = (0.0, -1) if wall == "south" else (W, +1)
+        d, (gx0, gx1) = wall_door(id_, wall_y, side, xh, length, hinge_at, swing)
+        ya, yb = (-WALL, 0.0) if wall == "south" else (W, W + WALL)
+        g.rect(gx0, ya, gx1, yb, FREE)
+        doors.append(d)
+    g.save("office")
+    pass_a = {"o1": 1.3, "o2": 0.0, "o3": 0.3, "o4": 1.0, "o5": 0.0, "o6": 0.9, "o7": 0.5}
+    pass_b = {"o1": 0.0, "o2": 1.4, "o3": 1.2, "o4": 0.0, "o5": 1.2, "o6": 0.2, "o7": 1.5}
+    s = {"name": "office-mapping",
+         "description": ("A second mapping world: other door positions, doors swinging "
+                         "either way (o3, o6 into the corridor), two people crossing the "
+                         "corridor's length; the doors change at t = 45 s."),
+         "map": "office.yaml", "doors": [],
+         "robot": {"start": [1.0, 1.2, 0.0], "radius": 0.3, "speed": 0.5},
+         "route": [[19.0, 1.2], [1.0, 1.2]],
+         "laser": laser(), "odometry_noise": [0.05, 0.01, 0.05, 0.01],
+         "people": [{"radius": 0.25, "speed": 0.6, "path": [[2.0, 0.4], [12.0, 0.4]]},
+                    {"radius": 0.25, "speed": 0.5, "path": [[18.0, 2.0], [8.0, 2.0]]}],
+         "seed": 5}
+    for d in doors:
+        sign = 1 if sum(d["opening_range"]) > 0 else -1
+        a, b = sign * pass_a[d["id"]], sign * pass_b[d["id"]]
+        s["doors"].append(dict(d, angle=a, schedule=[[0.0, a], [45.0, b]]))
+    write_json("office-mapping.scenario.json", s)
+
+
 if __name__ == "__main__":
     doors = corridor()
     corridor_scenarios(doors)
     room_two_doors()
+    office()
     print("wrote maps/corridor.{yaml,pgm}, maps/room-two-doors.{yaml,pgm} and scenarios")

@@ -139,8 +139,8 @@ TEST(SimulatorTest, RobotStopsAndReportsCollisionWithWallLeafAndPerson) {
 }
 
 TEST(SimulatorTest, ShippedCorridorScenariosDriveWithoutCollision) {
-  for (const char* name :
-       {"corridor-closed", "corridor-open", "corridor-partial", "corridor-mapping"}) {
+  for (const char* name : {"corridor-closed", "corridor-open", "corridor-partial",
+                           "corridor-mapping", "office-mapping"}) {
     const Scenario s = Corridor(name);
     const RosMap map = LoadRosMap(s.map_file);
     int steps = 0;
