@@ -11,3 +11,4 @@ doornav_benchmark(sim_benchmark SOURCES sim_benchmark.cc LIBS doornav_sim)
 doornav_benchmark(localization_benchmark SOURCES localization_benchmark.cc
   LIBS doornav_localization doornav_sim)
 doornav_benchmark(planning_benchmark SOURCES planning_benchmark.cc LIBS doornav_planning)
+doornav_benchmark(mapping_benchmark SOURCES mapping_benchmark.cc LIBS doornav_mapping doornav_sim)
