@@ -15,9 +15,6 @@
 namespace doornav::app {
 namespace {
 
-bool EndsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
 
 void CheckOne(const std::string& path) {
   if (EndsWith(path, ".yaml") || EndsWith(path, ".yml")) {

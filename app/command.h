@@ -23,6 +23,15 @@ void AddExperimentCommand(CLI::App* app, Runner* run);
 void AddServeCommand(CLI::App* app, Runner* run);
 void AddCheckCommand(CLI::App* app, Runner* run);
 
+inline bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// A file the repository ships (maps/, web/): under $DOORNAV_HOME when set,
+// else relative to the working directory when it is there, else in the
+// source tree the binary was built from.
+std::string Shipped(const std::string& relative);
+
 // Writes a report atomically to `path` (no-op for an empty path).
 void WriteJsonReport(const std::string& path, const nlohmann::json& report);
 

@@ -23,6 +23,7 @@
 #include "core/ros_map.h"
 #include "core/scenario.h"
 #include "mapping/door_mapper.h"
+#include "mapping/evaluation.h"
 #include "navigation/localization_run.h"
 #include "navigation/session.h"
 #include "sim/render.h"
@@ -33,11 +34,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Shipped(const std::string& relative) {
-  if (const char* home = std::getenv("DOORNAV_HOME")) return std::string(home) + "/" + relative;
-  if (fs::exists(relative)) return relative;
-  return std::string(DOORNAV_SOURCE_DIR) + "/" + relative;
-}
 
 // A terminal progress bar on stderr; silent when stderr is not a terminal.
 class Progress {
@@ -365,55 +361,23 @@ nlohmann::json Mapping(const ExperimentArgs& /*args*/, const fs::path& dir, std:
     mapping::DoorMapper m(truth.grid.MinCorner(), truth.grid.MaxCorner(), o);
     for (const LogRecord& r : log) m.AddScan(r.truth->pose * r.robot_T_laser, r.scan);
     const DoorMap dm = m.Finish();
-    int detectable = 0, matched = 0;
-    double hinge = 0, length = 0;
-    std::vector<bool> used(dm.doors.size(), false);
-    for (const ScenarioDoor& t : s.doors) {
-      double lo = 1e9, hi = -1e9;
-      for (const LogRecord& r : log) {
-        for (const auto& [id, a] : r.truth->doors) {
-          if (id == t.door.id) {
-            lo = std::min(lo, a);
-            hi = std::max(hi, a);
-          }
-        }
-      }
-      detectable += hi - lo >= o.min_angle_diff_rad;
-      for (size_t j = 0; j < dm.doors.size(); ++j) {
-        const double d = (dm.doors[j].hinge - t.door.hinge).norm();
-        if (!used[j] && d < 0.15) {
-          used[j] = true;
-          ++matched;
-          hinge += d;
-          length += std::abs(dm.doors[j].length_m - t.door.length_m);
-          break;
-        }
-      }
-    }
-    int false_doors = 0;
-    for (bool u : used) false_doors += !u;
-    long occupied = 0, spurious = 0;
-    for (int i = 0; i < dm.grid.width() * dm.grid.height(); ++i) {
-      if (dm.grid.State(i) != CellState::kOccupied) continue;
-      ++occupied;
-      spurious += truth.grid.StateAt(dm.grid.CellToWorld({i % dm.grid.width(), i / dm.grid.width()})) ==
-                  CellState::kFree;
-    }
-    const double frac = occupied ? double(spurious) / occupied : 0.0;
-    const double mm = std::max(1, matched);
+    const mapping::MappingEvaluation ev = mapping::Evaluate(dm, s, truth.grid, log, o.min_angle_diff_rad);
+    const int detectable = ev.detectable_doors, matched = ev.matched, false_doors = ev.false_doors;
+    const double hinge = ev.hinge_error_m, length = ev.length_error_m;
+    const double frac = ev.spurious_occupied_fraction;
     char row[256];
     std::snprintf(row, sizeof(row), "| %s | %s | %d | %d | %d | %d | %.3f m | %.3f m | %.1f %% |\n",
                   world.c_str(), noisy ? "2 cm, 0.5°" : "none", detectable, matched, detectable - matched, false_doors,
-                  hinge / mm, length / mm, 100 * frac);
+                  hinge, length, 100 * frac);
     *md += row;
     char line[200];
     std::snprintf(line, sizeof(line), "%s,%.3f,%.4f,%d,%d,%d,%d,%.4f,%.4f,%.4f\n", world.c_str(), o.pose_noise_xy_m,
                   o.pose_noise_theta_rad, detectable, matched, detectable - matched, false_doors,
-                  hinge / mm, length / mm, frac);
+                  hinge, length, frac);
     csv += line;
     summary[world][noisy ? "noisy" : "exact"] = {{"detectable_doors", detectable}, {"matched", matched},
-                                          {"false_doors", false_doors}, {"hinge_error_m", hinge / mm},
-                                          {"length_error_m", length / mm}, {"spurious_occupied_fraction", frac}};
+                                          {"false_doors", false_doors}, {"hinge_error_m", hinge},
+                                          {"length_error_m", length}, {"spurious_occupied_fraction", frac}};
     if (!noisy) {
       WriteFileAtomic((dir / ("mapping_" + world + ".png")).string(),
                       sim::RenderPng(dm.grid, sim::DoorMapScene(dm)));

@@ -4,6 +4,8 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <exception>
 #include <map>
 
@@ -12,6 +14,12 @@
 #include "core/file_util.h"
 
 namespace doornav::app {
+
+std::string Shipped(const std::string& relative) {
+  if (const char* home = std::getenv("DOORNAV_HOME")) return std::string(home) + "/" + relative;
+  if (std::filesystem::exists(relative)) return relative;
+  return std::string(DOORNAV_SOURCE_DIR) + "/" + relative;
+}
 
 void WriteJsonReport(const std::string& path, const nlohmann::json& report) {
   if (path.empty()) return;

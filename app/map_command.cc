@@ -18,13 +18,11 @@
 #include "core/run_log.h"
 #include "core/scenario.h"
 #include "mapping/door_mapper.h"
+#include "mapping/evaluation.h"
 
 namespace doornav::app {
 namespace {
 
-bool EndsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
 
 struct MapArgs {
   std::string log;
@@ -35,87 +33,27 @@ struct MapArgs {
   double max_range = 50.0;
 };
 
-struct Evaluation {
-  nlohmann::json report;
-};
-
-nlohmann::json Evaluate(const DoorMap& dm, const Scenario& s, const std::vector<LogRecord>& log,
-                        const mapping::MapperOptions& o) {
-  const RosMap truth_map = LoadRosMap(s.map_file);
-  // Detectable: the log shows the door at two angles at least
-  // min_angle_diff apart.
-  std::vector<double> lo(s.doors.size(), 1e9), hi(s.doors.size(), -1e9);
-  for (const LogRecord& r : log) {
-    if (!r.truth) continue;
-    for (const auto& [id, a] : r.truth->doors) {
-      for (size_t k = 0; k < s.doors.size(); ++k) {
-        if (s.doors[k].door.id == id) {
-          lo[k] = std::min(lo[k], a);
-          hi[k] = std::max(hi[k], a);
-        }
-      }
-    }
-  }
-  int detectable = 0, matched = 0, missed = 0;
-  double hinge_err = 0, length_err = 0, range_err = 0;
-  std::vector<bool> used(dm.doors.size(), false);
+nlohmann::json EvaluationJson(const mapping::MappingEvaluation& e) {
   nlohmann::json per_door = nlohmann::json::array();
-  for (size_t k = 0; k < s.doors.size(); ++k) {
-    const Door& t = s.doors[k].door;
-    const bool can = hi[k] - lo[k] >= o.min_angle_diff_rad;
-    detectable += can;
-    int best = -1;
-    double best_d = 0.15;  // matching: hinge within 0.15 m
-    for (size_t j = 0; j < dm.doors.size(); ++j) {
-      const double d = (dm.doors[j].hinge - t.hinge).norm();
-      if (!used[j] && d < best_d) {
-        best_d = d;
-        best = static_cast<int>(j);
-      }
-    }
-    nlohmann::json row = {{"id", t.id}, {"detectable", can}};
-    if (best >= 0) {
-      used[best] = true;
-      const Door& f = dm.doors[best];
-      ++matched;
-      hinge_err += best_d;
-      length_err += std::abs(f.length_m - t.length_m);
-      // The range the log showed, as leaf headings, against the found one.
-      const double t_lo = t.LeafHeading(lo[k]), t_hi = t.LeafHeading(hi[k]);
-      const double f_lo = f.LeafHeading(f.opening_min_rad), f_hi = f.LeafHeading(f.opening_max_rad);
-      const double e = 0.5 * (std::min(std::abs(AngleDiff(t_lo, f_lo)) + std::abs(AngleDiff(t_hi, f_hi)),
-                                       std::abs(AngleDiff(t_lo, f_hi)) + std::abs(AngleDiff(t_hi, f_lo))));
-      range_err += e;
-      row["found"] = f.id;
-      row["hinge_error_m"] = best_d;
-      row["length_error_m"] = std::abs(f.length_m - t.length_m);
-      row["range_error_rad"] = e;
-    } else if (can) {
-      ++missed;
+  for (const mapping::DoorRow& d : e.doors) {
+    nlohmann::json row = {{"id", d.id}, {"detectable", d.detectable}};
+    if (!d.found.empty()) {
+      row["found"] = d.found;
+      row["hinge_error_m"] = d.hinge_error_m;
+      row["length_error_m"] = d.length_error_m;
+      row["range_error_rad"] = d.range_error_rad;
     }
     per_door.push_back(row);
   }
-  int false_doors = 0;
-  for (bool u : used) false_doors += !u;
-  // Spurious occupied cells: occupied in ours, free in the true static map.
-  long occupied = 0, spurious = 0;
-  for (int y = 0; y < dm.grid.height(); ++y) {
-    for (int x = 0; x < dm.grid.width(); ++x) {
-      if (dm.grid.State(CellIndex{x, y}) != CellState::kOccupied) continue;
-      ++occupied;
-      spurious += truth_map.grid.StateAt(dm.grid.CellToWorld({x, y})) == CellState::kFree;
-    }
-  }
-  const double m = std::max(matched, 1);
-  return {{"true_doors", s.doors.size()},
-          {"detectable_doors", detectable},
-          {"matched", matched},
-          {"missed", missed},
-          {"false_doors", false_doors},
-          {"hinge_error_m", hinge_err / m},
-          {"length_error_m", length_err / m},
-          {"range_error_rad", range_err / m},
-          {"spurious_occupied_fraction", occupied ? double(spurious) / occupied : 0.0},
+  return {{"true_doors", e.true_doors},
+          {"detectable_doors", e.detectable_doors},
+          {"matched", e.matched},
+          {"missed", e.missed},
+          {"false_doors", e.false_doors},
+          {"hinge_error_m", e.hinge_error_m},
+          {"length_error_m", e.length_error_m},
+          {"range_error_rad", e.range_error_rad},
+          {"spurious_occupied_fraction", e.spurious_occupied_fraction},
           {"per_door", per_door}};
 }
 
@@ -189,7 +127,10 @@ int RunMap(const MapArgs& args) {
                            {"dynamic_points", mapper.stats().dynamic_points},
                            {"freed_points", mapper.stats().freed_points},
                            {"pose_noise", {args.noise_xy, args.noise_theta}}};
-  if (scenario) report["evaluation"] = Evaluate(dm, *scenario, log, o);
+  if (scenario) {
+    report["evaluation"] = EvaluationJson(mapping::Evaluate(
+        dm, *scenario, LoadRosMap(scenario->map_file).grid, log, o.min_angle_diff_rad));
+  }
   if (scenario) {
     for (auto it = report["evaluation"].begin(); it != report["evaluation"].end(); ++it) {
       report[it.key()] = it.value();

@@ -16,9 +16,6 @@
 namespace doornav::app {
 namespace {
 
-bool EndsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
 
 Pose2 ParsePose(const std::string& text, const std::string& option) {
   double v[3] = {0, 0, 0};

@@ -36,13 +36,6 @@ struct ServeArgs {
   int64_t seed = -1;
 };
 
-// The shipped worlds and the viewer live in the repository; a build finds
-// them there (DOORNAV_SOURCE_DIR), or under $DOORNAV_HOME when set.
-std::string Shipped(const std::string& relative) {
-  if (const char* home = std::getenv("DOORNAV_HOME")) return std::string(home) + "/" + relative;
-  if (std::filesystem::exists(relative)) return relative;
-  return std::string(DOORNAV_SOURCE_DIR) + "/" + relative;
-}
 
 int RunServe(const ServeArgs& args) {
   const std::string scenario_path =

@@ -80,13 +80,13 @@ TEST(PlannerTest, EnclosedGoalHasNoPath) {
 TEST(PlannerTest, TinyBudgetOnAHardQueryTimesOut) {
   const World w("room-two-doors");
   PlannerOptions o;
-  o.time_budget_s = 1e-4;
+  o.time_budget_s = 1e-6;  // stops both planners at their first check
   o.planner = "bitstar";
   const Planner planner(w.map.grid, w.scenario.DoorGeometry(), o);
   PlanRequest req;
   req.doors = w.TrueDoors();
-  req.start = w.scenario.robot.start;
-  req.goal = {11.0, 5.5, 0};
+  req.start = {19.0, 1.0, 0};  // the corridor's east end, far from the open door
+  req.goal = {13.5, 6.0, 0};   // deep in the room behind the closed right door
   EXPECT_EQ(planner.Plan(req).status, PlanStatus::kTimeout);
 }
 

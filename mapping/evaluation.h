@@ -1,0 +1,41 @@
+#ifndef DOORNAV_MAPPING_EVALUATION_H_
+#define DOORNAV_MAPPING_EVALUATION_H_
+
+#include <string>
+#include <vector>
+
+#include "core/door.h"
+#include "core/run_log.h"
+#include "core/scenario.h"
+
+namespace doornav::mapping {
+
+// A found door map against the scenario that made the log.
+struct DoorRow {
+  std::string id;           // the true door
+  bool detectable = false;  // the log shows it at two angles >= min_angle_diff apart
+  std::string found;        // the matching found door, or empty
+  double hinge_error_m = 0.0, length_error_m = 0.0, range_error_rad = 0.0;
+};
+
+struct MappingEvaluation {
+  int true_doors = 0;
+  int detectable_doors = 0;
+  int matched = 0;
+  int missed = 0;       // detectable but not matched
+  int false_doors = 0;  // found but matching no true door
+  double hinge_error_m = 0.0, length_error_m = 0.0, range_error_rad = 0.0;  // means over matched
+  // Cells occupied in ours that are free in the true static map, over all
+  // cells occupied in ours.
+  double spurious_occupied_fraction = 0.0;
+  std::vector<DoorRow> doors;
+};
+
+// Matching: a true door and a found one whose hinges lie within match_m.
+MappingEvaluation Evaluate(const DoorMap& found, const Scenario& truth, const OccupancyGrid& truth_grid,
+                           const std::vector<LogRecord>& log, double min_angle_diff_rad,
+                           double match_m = 0.15);
+
+}  // namespace doornav::mapping
+
+#endif  // DOORNAV_MAPPING_EVALUATION_H_
