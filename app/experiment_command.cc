@@ -278,14 +278,14 @@ nlohmann::json Global(const ExperimentArgs& args, const fs::path& dir, std::stri
   }
   WriteText(dir / "global_runs.csv", runs_csv);
   *md += "\n![closed](global_closed.png)\n![partial](global_partial.png)\n\n"
-         "Where this differs from the paper: our corridor is close to symmetric under a half "
-         "turn (rooms and doors on both sides at similar positions, its furniture hidden behind "
-         "closed or barely open doors), and both filters, with the same amcl-like settings, "
-         "commit to one hypothesis within the first scans, often the mirrored one "
-         "(`global_runs.csv`: final errors near the corridor's length). Door estimates do not "
-         "break that symmetry: each particle estimates the doors it sees from its own pose. So "
-         "neither filter reaches the paper's rates here, and the door-aware one is not clearly "
-         "ahead; see the README for what we think it would take.\n\n";
+         "Where this differs from the paper: with 50,000 particles both filters localize in "
+         "every run, as the paper's MCL does with closed doors; below that both succeed in some "
+         "runs only, and the door-aware filter is not clearly ahead at 5,000 particles as it is "
+         "in the paper. What we see in `global_runs.csv`: both filters, with the same amcl-like "
+         "settings, commit to one hypothesis within the first scans (KLD then shrinks the set), "
+         "and a wrong one is not left again; and since every particle estimates the doors it "
+         "sees from its own pose, a particle at a wrong place explains the leaves it sees as "
+         "well as one at the right place, so doors add little to tell places apart at first.\n\n";
   return summary;
 }
 

@@ -131,6 +131,14 @@ def corridor():
         g.rect(x - WALL / 2, -4.1, x + WALL / 2, -WALL, OCC)
     for x in north_rooms[1:-1]:
         g.rect(x - WALL / 2, W + WALL, x + WALL / 2, 6.1, OCC)
+    # The corridor is not symmetric (real ones seldom are): an alcove in the
+    # south wall between d7 and d9, and a cabinet against the north wall near
+    # the west end.
+    g.rect(22.6, -0.9, 24.2, 0.0, FREE)
+    g.rect(22.5, -1.0, 24.3, -0.9, OCC)
+    g.rect(22.5, -1.0, 22.6, -WALL, OCC)
+    g.rect(24.2, -1.0, 24.3, -WALL, OCC)
+    g.rect(1.5, 1.6, 2.3, W, OCC)
     # Furniture, so the rooms differ: desks and cabinets.
     furniture = [(1.0, -3.9, 2.6, -3.1), (6.5, -1.6, 7.3, -0.8), (9.5, -3.9, 10.7, -3.3),
                  (12.0, -3.0, 13.2, -2.2), (17.5, -3.9, 18.1, -2.4), (23.0, -2.0, 24.4, -1.4),
