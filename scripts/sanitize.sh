@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Builds doornav with AddressSanitizer + UndefinedBehaviorSanitizer into
+# build-asan/ and runs the test suite there (the browser test excluded: it
+# drives a separate chromium process). Usage: scripts/sanitize.sh [ctest args]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+generator=()
+if command -v ninja >/dev/null 2>&1; then generator=(-G Ninja); fi
+cmake -S . -B build-asan "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" \
+  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DDOORNAV_BUILD_BENCHMARKS=OFF > /dev/null
+cmake --build build-asan --parallel "$(nproc)"
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
+export UBSAN_OPTIONS=print_stacktrace=1
+ctest --test-dir build-asan --output-on-failure -E web_viewer "$@"
