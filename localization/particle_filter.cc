@@ -321,7 +321,12 @@ void ParticleFilter::ComputeEstimate() {
   bin_weight_.clear();
   particle_bin_.resize(n);
   const double inv = 1.0 / options_.cluster_bin_m;
-  auto key_of = [](int64_t bx, int64_t by) { return (bx << 32) ^ (by & 0xFFFFFFFF); };
+  // Bin (x, y) as one 64-bit key: x in the high 32 bits, y in the low ones
+  // (shifted as unsigned: left-shifting a negative value is undefined).
+  auto key_of = [](int64_t bx, int64_t by) {
+    return static_cast<int64_t>((static_cast<uint64_t>(static_cast<uint32_t>(bx)) << 32) |
+                                static_cast<uint32_t>(by));
+  };
   for (int i = 0; i < n; ++i) {
     const int64_t bx = static_cast<int64_t>(std::floor(p_.x[i] * inv));
     const int64_t by = static_cast<int64_t>(std::floor(p_.y[i] * inv));
@@ -338,8 +343,8 @@ void ParticleFilter::ComputeEstimate() {
     return b;
   };
   for (const auto& [key, b] : bin_of_key_) {
-    const int64_t bx = key >> 32;
-    const int64_t by = static_cast<int32_t>(key & 0xFFFFFFFF);
+    const int64_t bx = static_cast<int32_t>(static_cast<uint64_t>(key) >> 32);
+    const int64_t by = static_cast<int32_t>(static_cast<uint64_t>(key) & 0xFFFFFFFFu);
     for (int dx = -1; dx <= 1; ++dx) {
       for (int dy = -1; dy <= 1; ++dy) {
         if (dx == 0 && dy == 0) continue;
