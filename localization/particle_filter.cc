@@ -179,10 +179,11 @@ bool ParticleFilter::Update(const Pose2& odom, const LaserScan& scan, const Pose
   log_lik_.assign(n, 0.0);
   pool_->ParallelFor(n, [this](int b, int e) { AccumulateLogLikelihood(b, e, log_lik_.data()); });
 
-  // Average likelihood for augmented MCL: sum_i w_prev_i * p(z | x_i).
-  double mx_prev = *std::max_element(p_.log_w.begin(), p_.log_w.end());
+  // Average likelihood for augmented MCL: sum_i w_prev_i * p(z | x_i), with
+  // the previous weights normalised (only needed when injecting).
   double log_norm_prev = 0.0;
-  {
+  if (options_.augmented) {
+    const double mx_prev = *std::max_element(p_.log_w.begin(), p_.log_w.end());
     double s = 0.0;
     for (int i = 0; i < n; ++i) s += std::exp(p_.log_w[i] - mx_prev);
     log_norm_prev = mx_prev + std::log(s);

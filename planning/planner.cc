@@ -11,11 +11,13 @@
 #include <ompl/geometric/planners/rrt/InformedRRTstar.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <mutex>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <queue>
@@ -286,6 +288,11 @@ Planner::Planner(const OccupancyGrid& grid, const std::vector<Door>& doors,
       options_(options),
       base_model_(std::make_unique<CollisionModel>(grid, doors, options)) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  // OMPL's sampling draws from one process-wide seed, which can be set only
+  // before its first random number generator exists: fix it once, so plans
+  // repeat from run to run (up to the planner's wall-clock budget).
+  static std::once_flag seeded;
+  std::call_once(seeded, [] { ompl::RNG::setSeed(42); });
 }
 
 Planner::~Planner() = default;

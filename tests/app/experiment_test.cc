@@ -38,14 +38,15 @@ TEST_F(ExperimentTest, QuickGlobalNavigationAndMappingRun) {
   for (const char* kind : {"global", "navigation", "mapping"}) {
     const auto r = RunDoornav(std::string("experiment ") + kind + " --quick --out " + Path(kind) +
                               " --json " + Path(kind) + ".json");
-    ASSERT_EQ(r.code, 0) << kind << ": " << r.out;
+    ASSERT_EQ(r.code, 0) << kind << ": " << r.out;  // the output says why
     EXPECT_TRUE(std::filesystem::exists(Path(kind) + "/report.md")) << kind;
   }
   const auto nav = nlohmann::json::parse(ReadFile(Path("navigation") + ".json"));
-  EXPECT_TRUE(nav["results"]["doors"]["reached"].get<bool>());
-  EXPECT_TRUE(nav["results"]["ignore_doors"]["reached"].get<bool>());
+  EXPECT_TRUE(nav["results"]["doors"]["reached"].get<bool>()) << nav.dump();
+  EXPECT_TRUE(nav["results"]["ignore_doors"]["reached"].get<bool>()) << nav.dump();
   EXPECT_GT(nav["results"]["ignore_doors"]["time_s"].get<double>(),
-            nav["results"]["doors"]["time_s"].get<double>());
+            nav["results"]["doors"]["time_s"].get<double>())
+      << nav.dump();
   EXPECT_TRUE(std::filesystem::exists(Path("navigation/navigation.png")));
   const auto g = nlohmann::json::parse(ReadFile(Path("global") + ".json"));
   EXPECT_TRUE(g["results"]["partial"].contains("5000"));
