@@ -411,7 +411,14 @@ bool DoorParticleFilter::MatchDoor(int k, const Frame& frame, double prior, cons
   for (int j = 0; j < n_bodies; ++j) {
     const ScanSegment& s = segments_[bodies[j]];
     const double len = s.length();
-    if (len < options_.partial_min_length_fraction * d.length_m) continue;
+    // Cheap tests first: a piece of the leaf is no longer than the leaf, and
+    // both its ends lie within the leaf's reach of the hinge.
+    if (len < options_.partial_min_length_fraction * d.length_m ||
+        len > d.length_m + options_.hinge_match_m) {
+      continue;
+    }
+    const double reach2 = std::pow(d.length_m + options_.hinge_match_m, 2);
+    if ((s.a - h).squaredNorm() > reach2 || (s.b - h).squaredNorm() > reach2) continue;
     const double gap = PointLineDistance(h, {s.a, s.b});
     if (gap >= best_line) continue;
     const double ta = (s.a - h).norm(), tb = (s.b - h).norm();
