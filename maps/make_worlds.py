@@ -106,6 +106,37 @@ def laser():
             "short_rate": 0.0, "dropout_rate": 0.0, "rate_hz": 10, "mount": [0.2, 0.0, 0.0]}
 
 
+def building(g, L, W, south_rooms, north_rooms, north_top):
+    """A corridor [0, L] x [0, W] with rooms on both sides (south down to
+    -4.1 m, north up to north_top), outer walls and room partitions."""
+    g.rect(0, 0, L, W, FREE)
+    g.rect(0, -4.1, L, -WALL, FREE)
+    g.rect(0, W + WALL, L, north_top, FREE)
+    g.rect(-WALL, -4.2, 0, north_top + WALL, OCC)
+    g.rect(L, -4.2, L + WALL, north_top + WALL, OCC)
+    g.rect(-WALL, -4.2, L + WALL, -4.1, OCC)
+    g.rect(-WALL, north_top, L + WALL, north_top + WALL, OCC)
+    g.rect(0, -WALL, L, 0, OCC)
+    g.rect(0, W, L, W + WALL, OCC)
+    for x in south_rooms[1:-1]:
+        g.rect(x - WALL / 2, -4.1, x + WALL / 2, -WALL, OCC)
+    for x in north_rooms[1:-1]:
+        g.rect(x - WALL / 2, W + WALL, x + WALL / 2, north_top, OCC)
+
+
+def corridor_doors(g, W, spec):
+    """Doors in the corridor walls, (id, wall, x_hinge, length, hinge end,
+    swing) each; their doorways are free in the static map."""
+    doors = []
+    for id_, wall, xh, length, hinge_at, swing in spec:
+        wall_y, side = (0.0, -1) if wall == "south" else (W, +1)
+        d, (gx0, gx1) = wall_door(id_, wall_y, side, xh, length, hinge_at, swing)
+        ya, yb = (-WALL, 0.0) if wall == "south" else (W, W + WALL)
+        g.rect(gx0, ya, gx1, yb, FREE)
+        doors.append(d)
+    return doors
+
+
 # --------------------------------------------------------------------------
 # corridor: the paper's Fig. 1 / Fig. 4 corridor, 30 m x 2 m, rooms both sides.
 # --------------------------------------------------------------------------
@@ -114,23 +145,7 @@ def corridor():
     L, W = 30.0, 2.0
     south_rooms = [0.0, 5.5, 11.0, 16.5, 22.0, 30.0]
     north_rooms = [0.0, 8.0, 13.0, 18.5, 24.0, 30.0]
-    # Free space: corridor and rooms.
-    g.rect(0, 0, L, W, FREE)
-    g.rect(0, -4.1, L, -WALL, FREE)
-    g.rect(0, W + WALL, L, 6.1, FREE)
-    # Outer walls.
-    g.rect(-WALL, -4.2, 0, 6.2, OCC)
-    g.rect(L, -4.2, L + WALL, 6.2, OCC)
-    g.rect(-WALL, -4.2, L + WALL, -4.1, OCC)
-    g.rect(-WALL, 6.1, L + WALL, 6.2, OCC)
-    # Corridor walls.
-    g.rect(0, -WALL, L, 0, OCC)
-    g.rect(0, W, L, W + WALL, OCC)
-    # Partition walls between rooms.
-    for x in south_rooms[1:-1]:
-        g.rect(x - WALL / 2, -4.1, x + WALL / 2, -WALL, OCC)
-    for x in north_rooms[1:-1]:
-        g.rect(x - WALL / 2, W + WALL, x + WALL / 2, 6.1, OCC)
+    building(g, L, W, south_rooms, north_rooms, 6.1)
     # The corridor is not symmetric (real ones seldom are): an alcove in the
     # south wall between d7 and d9, and a cabinet against the north wall near
     # the west end.
@@ -160,13 +175,7 @@ def corridor():
             ("d8", "north", 20.8, 0.8, "right", "corridor"),
             ("d9", "south", 25.9, 0.9, "right", "room"),
             ("d10", "north", 27.0, 0.9, "left", "room")]
-    doors = []
-    for id_, wall, xh, length, hinge_at, swing in spec:
-        wall_y, side = (0.0, -1) if wall == "south" else (W, +1)
-        d, (gx0, gx1) = wall_door(id_, wall_y, side, xh, length, hinge_at, swing)
-        ya, yb = (-WALL, 0.0) if wall == "south" else (W, W + WALL)
-        g.rect(gx0, ya, gx1, yb, FREE)  # the doorway: free in the static map
-        doors.append(d)
+    doors = corridor_doors(g, W, spec)
     g.save("corridor")
     return doors
 
@@ -269,19 +278,7 @@ def office():
     L, W = 20.0, 2.4
     south_rooms = [0.0, 4.0, 9.0, 14.0, 20.0]
     north_rooms = [0.0, 6.5, 12.0, 20.0]
-    g.rect(0, 0, L, W, FREE)
-    g.rect(0, -4.1, L, -WALL, FREE)
-    g.rect(0, W + WALL, L, 6.5, FREE)
-    g.rect(-WALL, -4.2, 0, 6.6, OCC)
-    g.rect(L, -4.2, L + WALL, 6.6, OCC)
-    g.rect(-WALL, -4.2, L + WALL, -4.1, OCC)
-    g.rect(-WALL, 6.5, L + WALL, 6.6, OCC)
-    g.rect(0, -WALL, L, 0, OCC)
-    g.rect(0, W, L, W + WALL, OCC)
-    for x in south_rooms[1:-1]:
-        g.rect(x - WALL / 2, -4.1, x + WALL / 2, -WALL, OCC)
-    for x in north_rooms[1:-1]:
-        g.rect(x - WALL / 2, W + WALL, x + WALL / 2, 6.5, OCC)
+    building(g, L, W, south_rooms, north_rooms, 6.5)
     for r in [(0.5, -3.8, 1.5, -2.8), (5.0, -2.0, 6.2, -1.2), (10.5, -3.9, 12.5, -3.3),
               (15.5, -1.5, 16.3, -0.7), (1.0, 5.2, 3.0, 6.2), (8.0, 3.2, 9.0, 4.4),
               (15.0, 5.0, 18.0, 6.2)]:
@@ -293,13 +290,7 @@ def office():
             ("o5", "south", 11.2, 1.0, "right", "room"),
             ("o6", "north", 14.5, 0.9, "left", "corridor"),
             ("o7", "south", 16.5, 0.9, "left", "room")]
-    doors = []
-    for id_, wall, xh, length, hinge_at, swing in spec:
-        wall_y, side = (0.0, -1) if wall == "south" else (W, +1)
-        d, (gx0, gx1) = wall_door(id_, wall_y, side, xh, length, hinge_at, swing)
-        ya, yb = (-WALL, 0.0) if wall == "south" else (W, W + WALL)
-        g.rect(gx0, ya, gx1, yb, FREE)
-        doors.append(d)
+    doors = corridor_doors(g, W, spec)
     g.save("office")
     pass_a = {"o1": 1.3, "o2": 0.0, "o3": 0.3, "o4": 1.0, "o5": 0.0, "o6": 0.9, "o7": 0.5}
     pass_b = {"o1": 0.0, "o2": 1.4, "o3": 1.2, "o4": 0.0, "o5": 1.2, "o6": 0.2, "o7": 1.5}
