@@ -125,26 +125,37 @@ void DoorParticleFilter::OnPredict(double dt_s) {
   }
 }
 
+namespace {
+
+// Distance from a point (v = point - hinge) to door d's leaf centre line with
+// direction u, and its derivative with respect to the opening angle: zero
+// nearest the hinge (rotating does not move it), minus the distance along
+// the leaf beside it, the free-end term beyond it.
+inline double LeafLineDistance(const Door& d, const Vec2& u, double vx, double vy, double* dd) {
+  const double t = u.x() * vx + u.y() * vy;
+  if (t <= 0.0) {
+    *dd = 0.0;
+    return std::sqrt(vx * vx + vy * vy);
+  }
+  if (t >= d.length_m) {
+    const double fx = vx - d.length_m * u.x(), fy = vy - d.length_m * u.y();
+    const double dist = std::sqrt(fx * fx + fy * fy);
+    *dd = dist > 1e-12 ? -(fx * -u.y() + fy * u.x()) * d.length_m / dist : 0.0;
+    return dist;
+  }
+  const double s = u.x() * vy - u.y() * vx;
+  *dd = s >= 0 ? -t : t;
+  return std::abs(s);
+}
+
+}  // namespace
+
 double DoorParticleFilter::LeafDistance(int k, double angle, const Vec2& p, double* deriv) const {
   const Door& d = doors_[k];
   const double phi = d.closed_heading_rad + angle;
-  const Vec2 u(std::cos(phi), std::sin(phi));
-  const Vec2 v = p - d.hinge;
-  const double t = u.dot(v);
-  double dist, dd;
-  if (t <= 0.0) {
-    dist = v.norm();  // nearest to the hinge: rotating does not move it
-    dd = 0.0;
-  } else if (t >= d.length_m) {
-    const Vec2 e = p - (d.hinge + d.length_m * u);
-    dist = e.norm();
-    const Vec2 du(-u.y(), u.x());
-    dd = dist > 1e-12 ? -e.dot(d.length_m * du) / dist : 0.0;
-  } else {
-    const double s = u.x() * v.y() - u.y() * v.x();
-    dist = std::abs(s);
-    dd = s >= 0 ? -t : t;
-  }
+  double dd;
+  double dist = LeafLineDistance(d, Vec2(std::cos(phi), std::sin(phi)), p.x() - d.hinge.x(),
+                                 p.y() - d.hinge.y(), &dd);
   const double half = 0.5 * options_.leaf_thickness_m;
   if (dist <= half) {
     dd = 0.0;
@@ -206,21 +217,8 @@ void DoorParticleFilter::AccumulateLogLikelihood(int begin, int end, double* log
         // Eqs. (5)-(6): distance of the endpoint to the leaf at the mean
         // angle, the angle marginalised to first order:
         // variance sigma_hit^2 + (d dist / d a)^2 var(a).
-        const Vec2& u = dir[k];
-        const double vx = ex - d.hinge.x(), vy = ey - d.hinge.y();
-        const double t = u.x() * vx + u.y() * vy;
-        double dist, dd;
-        if (t <= 0.0) {
-          dist = std::sqrt(vx * vx + vy * vy);
-          dd = 0.0;
-        } else if (t >= d.length_m) {
-          const double fx = vx - d.length_m * u.x(), fy = vy - d.length_m * u.y();
-          dist = std::sqrt(fx * fx + fy * fy);
-          dd = dist > 1e-12 ? -(fx * -u.y() + fy * u.x()) * d.length_m / dist : 0.0;
-        } else {
-          dist = std::abs(u.x() * vy - u.y() * vx);
-          dd = t;
-        }
+        double dd;
+        double dist = LeafLineDistance(d, dir[k], ex - d.hinge.x(), ey - d.hinge.y(), &dd);
         dist = std::max(0.0, dist - half_thick);
         const double var = sigma2 + dd * dd * var_[row + k];
         // Beyond 3 sigma the door term is no better than the uniform floor,
@@ -580,18 +578,18 @@ void DoorParticleFilter::OnStationaryScan(const LaserScan& scan, const Pose2& ro
 void DoorParticleFilter::ComputeDoorEstimates() {
   const int n = size();
   if (n == 0) return;
-  NormalizedWeights(&weights_scratch_);
+  const std::vector<double>& w = weights();
   for (int k = 0; k < num_doors(); ++k) {
     double mean = 0.0, observed = 0.0;
     for (int i = 0; i < n; ++i) {
-      mean += weights_scratch_[i] * mean_[Row(i) + k];
-      if (!observed_.empty()) observed += weights_scratch_[i] * observed_[Row(i) + k];
+      mean += w[i] * mean_[Row(i) + k];
+      if (!observed_.empty()) observed += w[i] * observed_[Row(i) + k];
     }
     // Law of total variance: E[var] + Var[mean].
     double var = 0.0;
     for (int i = 0; i < n; ++i) {
       const double dm = mean_[Row(i) + k] - mean;
-      var += weights_scratch_[i] * (var_[Row(i) + k] + dm * dm);
+      var += w[i] * (var_[Row(i) + k] + dm * dm);
     }
     DoorEstimate& e = door_estimates_[k];
     ref_angle_[k] = mean;

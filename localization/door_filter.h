@@ -151,7 +151,6 @@ class DoorParticleFilter : public ParticleFilter {
   bool prefiltered_ = false;
   std::vector<int> cand_end_start_, cand_ends_, cand_body_start_, cand_bodies_;
   std::vector<DoorEstimate> door_estimates_;
-  std::vector<double> weights_scratch_;
 };
 
 }  // namespace doornav::localization

@@ -78,6 +78,7 @@ void ParticleFilter::InitGaussian(const Pose2& pose, double std_xy, double std_t
   }
   have_odom_ = false;
   have_avg_ = false;
+  weights_.assign(n, 1.0 / n);
   OnInit(n);
   ComputeEstimate();
 }
@@ -93,17 +94,18 @@ void ParticleFilter::InitGlobal(int n) {
   }
   have_odom_ = false;
   have_avg_ = false;
+  weights_.assign(n, 1.0 / n);
   OnInit(n);
   ComputeEstimate();
 }
 
-void ParticleFilter::NormalizedWeights(std::vector<double>* w) const {
+void ParticleFilter::RefreshWeights() {
   const size_t n = p_.size();
-  w->resize(n);
+  weights_.resize(n);
   const double mx = *std::max_element(p_.log_w.begin(), p_.log_w.end());
   double sum = 0;
-  for (size_t i = 0; i < n; ++i) sum += (*w)[i] = std::exp(p_.log_w[i] - mx);
-  for (size_t i = 0; i < n; ++i) (*w)[i] /= sum;
+  for (size_t i = 0; i < n; ++i) sum += weights_[i] = std::exp(p_.log_w[i] - mx);
+  for (size_t i = 0; i < n; ++i) weights_[i] /= sum;
 }
 
 void ParticleFilter::AccumulateLogLikelihood(int begin, int end, double* log_lik) const {
@@ -202,6 +204,9 @@ bool ParticleFilter::Update(const Pose2& odom, const LaserScan& scan, const Pose
     sum += w;
     sum2 += w * w;
   }
+  // weights_ holds the normalised weights from here on (the door update, the
+  // estimate and resampling all read them).
+  for (int i = 0; i < n; ++i) weights_[i] /= sum;
   const double log_w_avg = mx + std::log(sum) - log_norm_prev;
   double p_inject = 0.0;
   if (options_.augmented) {
@@ -309,13 +314,13 @@ void ParticleFilter::Resample(double p_inject) {
     next_.log_w[m] = 0.0;
   }
   std::swap(p_, next_);
+  weights_.assign(count, 1.0 / count);
   OnResample(parents_);
 }
 
 void ParticleFilter::ComputeEstimate() {
   const int n = size();
-  std::vector<double>& w = weights_;
-  NormalizedWeights(&w);
+  const std::vector<double>& w = weights_;
   // Clusters: particles in 8-connected occupied bins of cluster_bin_m.
   bin_of_key_.clear();
   bin_parent_.clear();

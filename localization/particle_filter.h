@@ -118,8 +118,9 @@ class ParticleFilter {
   PoseEstimate Estimate() const;
   const PoseEstimate& last_estimate() const { return estimate_; }
   const ParticleArrays& particles() const { return p_; }
-  // Normalised weights of the particles (sum 1), as of the last update.
-  void NormalizedWeights(std::vector<double>* w) const;
+  // Normalised weights of the particles (sum 1): uniform after an
+  // initialisation or a resampling, the posterior's after a weighting.
+  const std::vector<double>& weights() const { return weights_; }
   int size() const { return static_cast<int>(p_.size()); }
   int updates() const { return updates_; }
   double last_update_ms() const { return last_update_ms_; }
@@ -153,9 +154,9 @@ class ParticleFilter {
   // Low-variance resampling of the current weights (KLD-sized when adaptive);
   // parents with probability p_inject replaced by random particles.
   void Resample(double p_inject);
-  // Recomputes the cached normalised weights from p_.log_w (after a derived
-  // class or a test has set them).
-  void RefreshWeights() { NormalizedWeights(&weights_); }
+  // Recomputes the normalised weights from p_.log_w (after a derived class
+  // or a test has set them).
+  void RefreshWeights();
   ParticleArrays p_;
 
  private:

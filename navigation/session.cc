@@ -71,14 +71,21 @@ std::vector<planning::DoorBelief> Session::Beliefs() const {
   return out;
 }
 
-planning::PlanResult Session::PlanFrom(const Pose2& from) const {
+planning::PlanRequest Session::Request(const Pose2& from, const Pose2& goal,
+                                       std::vector<Pose2> via) const {
   planning::PlanRequest req;
   req.start = from;
-  req.goal = *goal_;
-  req.via.assign(via_.begin() + static_cast<long>(via_reached_), via_.end());
+  req.goal = goal;
+  req.via = std::move(via);
   req.doors = Beliefs();
   req.policy = options_.policy;
   req.ignore_doors = options_.ignore_doors;
+  return req;
+}
+
+planning::PlanResult Session::PlanFrom(const Pose2& from) const {
+  planning::PlanRequest req =
+      Request(from, *goal_, {via_.begin() + static_cast<long>(via_reached_), via_.end()});
   // Points that block the path, except any the robot stands next to now
   // (it is there, so they cannot block its start).
   const double need = planner_.options().robot_radius_m + planner_.options().clearance_margin_m;
@@ -89,14 +96,14 @@ planning::PlanResult Session::PlanFrom(const Pose2& from) const {
 }
 
 planning::PlanResult Session::CheckGoal(const Pose2& goal, const std::vector<Pose2>& via) const {
-  planning::PlanRequest req;
-  req.start = filter_->Estimate().pose;
-  req.goal = goal;
-  req.via = via;
-  req.doors = Beliefs();
-  req.policy = options_.policy;
-  req.ignore_doors = options_.ignore_doors;
-  return planner_.Plan(req);
+  return planner_.Plan(Request(filter_->Estimate().pose, goal, via));
+}
+
+void Session::Follow(std::vector<Pose2> path) {
+  path_ = std::move(path);
+  std::vector<Vec2> pts;
+  for (const Pose2& p : path_) pts.push_back(p.translation());
+  follower_.Reset(pts);
 }
 
 planning::PlanResult Session::SetGoal(const Pose2& goal, const std::vector<Pose2>& via) {
@@ -122,10 +129,7 @@ planning::PlanResult Session::SetGoal(const Pose2& goal, const std::vector<Pose2
   plan_ms_ = r.plan_ms;
   plan_status_ = planning::PlanStatusName(r.status);
   if (r.status == planning::PlanStatus::kSuccess) {
-    path_ = r.path;
-    std::vector<Vec2> pts;
-    for (const Pose2& p : path_) pts.push_back(p.translation());
-    follower_.Reset(pts);
+    Follow(r.path);
     goal_status_ = GoalStatus::kDriving;
     goal_message_.clear();
     last_replan_t_ = sim_.time();
@@ -165,10 +169,7 @@ void Session::Replan(const std::string& why) {
   ++replans_;
   last_replan_t_ = sim_.time();
   if (r.status == planning::PlanStatus::kSuccess) {
-    path_ = r.path;
-    std::vector<Vec2> pts;
-    for (const Pose2& p : path_) pts.push_back(p.translation());
-    follower_.Reset(pts);
+    Follow(r.path);
     goal_message_ = "replanned: " + why;
   } else {
     // Stay put and try again later (a door may open, a person move on).
@@ -306,10 +307,7 @@ void Session::Step() {
     if (fresh.status == planning::PlanStatus::kSuccess &&
         fresh.length_m < (1.0 - options_.shorter_fraction) * planning::PathLength(remaining)) {
       ++replans_;
-      path_ = fresh.path;
-      std::vector<Vec2> pts;
-      for (const Pose2& p : path_) pts.push_back(p.translation());
-      follower_.Reset(pts);
+      Follow(fresh.path);
       goal_message_ = "replanned: a much shorter way opened";
     }
   }
@@ -336,8 +334,7 @@ std::shared_ptr<const SessionSnapshot> Session::Snapshot() const {
   const localization::ParticleArrays& p = filter_->particles();
   s->particle_count = static_cast<int>(p.size());
   const size_t stride = std::max<size_t>(1, p.size() / 2000);
-  std::vector<double> w;
-  filter_->NormalizedWeights(&w);
+  const std::vector<double>& w = filter_->weights();
   for (size_t i = 0; i < p.size(); i += stride) {
     s->particles.emplace_back(p.x[i], p.y[i], p.theta[i]);
     s->particle_weights.push_back(w[i]);

@@ -119,7 +119,11 @@ class Session {
 
  private:
   std::vector<planning::DoorBelief> Beliefs() const;
+  // A request from `from` with the current door beliefs and policy.
+  planning::PlanRequest Request(const Pose2& from, const Pose2& goal, std::vector<Pose2> via) const;
   planning::PlanResult PlanFrom(const Pose2& from) const;
+  // Takes `path` as the plan and has the follower track it.
+  void Follow(std::vector<Pose2> path);
   bool DetectBlocked(const LogRecord& r);
   void Replan(const std::string& why);
 

@@ -14,12 +14,15 @@ std::array<Segment, 4> LeafOutline(const Segment& leaf) {
   return {Segment{a0, b0}, Segment{a1, b1}, Segment{a0, a1}, Segment{b0, b1}};
 }
 
-LaserSimulator::LaserSimulator(const OccupancyGrid& grid) : grid_(grid) {
-  occupied_.resize(static_cast<size_t>(grid.width()) * grid.height());
-  for (size_t i = 0; i < occupied_.size(); ++i) {
-    occupied_[i] = grid.State(static_cast<int>(i)) == CellState::kOccupied;
+std::vector<uint8_t> OccupiedMask(const OccupancyGrid& grid) {
+  std::vector<uint8_t> mask(static_cast<size_t>(grid.width()) * grid.height());
+  for (size_t i = 0; i < mask.size(); ++i) {
+    mask[i] = grid.State(static_cast<int>(i)) == CellState::kOccupied;
   }
+  return mask;
 }
+
+LaserSimulator::LaserSimulator(const OccupancyGrid& grid) : grid_(grid), occupied_(OccupiedMask(grid)) {}
 
 double LaserSimulator::CastGrid(const Vec2& origin, const Vec2& dir, double max_range_m) const {
   constexpr double kInf = std::numeric_limits<double>::infinity();

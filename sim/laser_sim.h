@@ -29,6 +29,10 @@ struct DynamicObstacles {
   std::vector<Circle> people;
 };
 
+// 1 where a grid cell is occupied: the simulator's ray casting and collision
+// checks test this flat mask, not the log-odds.
+std::vector<uint8_t> OccupiedMask(const OccupancyGrid& grid);
+
 // The four sides of a leaf board of kLeafThicknessM around `leaf`.
 std::array<Segment, 4> LeafOutline(const Segment& leaf);
 

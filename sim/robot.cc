@@ -16,12 +16,8 @@ Pose2 IntegrateUnicycle(const Pose2& pose, double v, double w, double dt) {
           pose.y - r * (std::cos(th1) - std::cos(pose.theta)), NormalizeAngle(th1)};
 }
 
-CollisionChecker::CollisionChecker(const OccupancyGrid& grid) : grid_(grid) {
-  occupied_.resize(static_cast<size_t>(grid.width()) * grid.height());
-  for (size_t i = 0; i < occupied_.size(); ++i) {
-    occupied_[i] = grid.State(static_cast<int>(i)) == CellState::kOccupied;
-  }
-}
+CollisionChecker::CollisionChecker(const OccupancyGrid& grid)
+    : grid_(grid), occupied_(OccupiedMask(grid)) {}
 
 bool CollisionChecker::CollidesWithGrid(const Vec2& c, double radius) const {
   const double res = grid_.resolution();
