@@ -207,9 +207,9 @@ bool ParticleFilter::Update(const Pose2& odom, const LaserScan& scan, const Pose
   // weights_ holds the normalised weights from here on (the door update, the
   // estimate and resampling all read them).
   for (int i = 0; i < n; ++i) weights_[i] /= sum;
-  const double log_w_avg = mx + std::log(sum) - log_norm_prev;
   double p_inject = 0.0;
   if (options_.augmented) {
+    const double log_w_avg = mx + std::log(sum) - log_norm_prev;
     if (!have_avg_) {
       log_w_slow_ = log_w_fast_ = log_w_avg;
       have_avg_ = true;

@@ -116,7 +116,6 @@ class ParticleFilter {
 
   // The estimate of the last update, carried forward by the odometry since.
   PoseEstimate Estimate() const;
-  const PoseEstimate& last_estimate() const { return estimate_; }
   const ParticleArrays& particles() const { return p_; }
   // Normalised weights of the particles (sum 1): uniform after an
   // initialisation or a resampling, the posterior's after a weighting.

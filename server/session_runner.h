@@ -63,7 +63,6 @@ class SessionRunner {
   // Counters for /metrics.
   uint64_t steps() const { return steps_.load(); }
   double step_ms() const { return step_ms_.load(); }
-  const navigation::Session& session_unsafe() const { return *session_; }
 
  private:
   void Loop();
