@@ -16,6 +16,7 @@
 #include "core/scenario.h"
 #include "navigation/session.h"
 #include "server/http_server.h"
+#include "server/mqtt_bridge.h"
 #include "server/session_runner.h"
 
 namespace doornav::app {
@@ -34,6 +35,9 @@ struct ServeArgs {
   int particles = 3000;
   bool ignore_doors = false;
   int64_t seed = -1;
+  std::string mqtt;  // HOST:PORT of a broker, empty: no MQTT
+  std::string manufacturer = "doornav";
+  std::string serial = "sim-001";
 };
 
 
@@ -58,6 +62,13 @@ int RunServe(const ServeArgs& args) {
   so.map_name = scenario.name.empty() ? std::filesystem::path(scenario.map_file).stem().string()
                                       : scenario.name;
   so.fleet.map_id = std::filesystem::path(scenario.map_file).stem().string();
+  so.fleet.manufacturer = args.manufacturer;
+  so.fleet.serial_number = args.serial;
+  so.vehicle = std::make_shared<server::Vda5050Vehicle>(so.fleet);
+  std::unique_ptr<server::MqttBridge> mqtt;
+  if (!args.mqtt.empty()) {
+    mqtt = std::make_unique<server::MqttBridge>(runner, so.vehicle, server::ParseMqttAddress(args.mqtt));
+  }
   server::HttpServer http(runner, map.grid, field, so);
   if (!http.Bind()) {
     std::fprintf(stderr, "doornav serve: %s\n", http.error().c_str());
@@ -66,8 +77,10 @@ int RunServe(const ServeArgs& args) {
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   runner.Start();
+  if (mqtt) mqtt->Start();
   std::printf("doornav serve: http://%s:%d/ (scenario %s)%s\n", so.bind.c_str(), http.port(),
               scenario_path.c_str(), so.token.empty() ? "" : ", POST needs the token");
+  if (mqtt) std::printf("doornav serve: VDA 5050 on mqtt://%s as %s\n", args.mqtt.c_str(), mqtt->Topic("").c_str());
   std::fflush(stdout);
   std::thread watcher([&] {
     while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -77,6 +90,7 @@ int RunServe(const ServeArgs& args) {
   http.Listen();
   g_stop = true;
   watcher.join();
+  if (mqtt) mqtt->Stop();
   runner.Stop();
   return 0;
 }
@@ -99,6 +113,10 @@ void AddServeCommand(CLI::App* app, Runner* run) {
   sub->add_option("--particles", args->particles, "Filter particles")->check(CLI::Range(100, 100000));
   sub->add_flag("--ignore-doors", args->ignore_doors, "Plan without door states");
   sub->add_option("--seed", args->seed, "Seed (default: the scenario's)");
+  sub->add_option("--mqtt", args->mqtt,
+                  "Join an MQTT broker at HOST:PORT as a VDA 5050 2.1 vehicle (topics uagv/v2/M/S/...)");
+  sub->add_option("--manufacturer", args->manufacturer, "VDA 5050 manufacturer (default doornav)");
+  sub->add_option("--serial", args->serial, "VDA 5050 serialNumber (default sim-001)");
   sub->callback([run, args] { *run = [args] { return RunServe(*args); }; });
 }
 

@@ -110,6 +110,7 @@ planning::PlanResult Session::SetGoal(const Pose2& goal, const std::vector<Pose2
   goal_ = goal;
   via_ = via;
   via_reached_ = 0;
+  goal_set_t_ = sim_.time();
   blocked_points_.clear();
   if (!warmed_up_) {
     goal_status_ = GoalStatus::kWarmup;
@@ -221,11 +222,14 @@ bool Session::DetectBlocked(const LogRecord& r) {
 void Session::Step() {
   const double period = 1.0 / scenario_.laser.rate_hz;
   const double dt = 0.02;
+  if (paused_) goal_set_t_ += period;  // time paused does not count against the goal
   double done_t = 0.0;
   while (done_t + 1e-9 < period) {
     const double h = std::min(dt, period - done_t);
     double v = 0.0, w = 0.0;
-    if (!warmed_up_) {
+    if (paused_) {
+      // stand still
+    } else if (!warmed_up_) {
       w = options_.warmup_turn_radps;
     } else if (goal_status_ == GoalStatus::kDriving) {
       // The follower steers by the estimate (carried forward by odometry
@@ -269,7 +273,7 @@ void Session::Step() {
     goal_message_ = "goal reached";
     return;
   }
-  if (sim_.time() > options_.max_time_s) {
+  if (sim_.time() - goal_set_t_ > options_.max_time_s) {
     goal_status_ = GoalStatus::kFailed;
     goal_message_ = "out of time";
     return;
@@ -342,6 +346,8 @@ std::shared_ptr<const SessionSnapshot> Session::Snapshot() const {
   s->path = path_;
   s->goal = goal_;
   s->via = via_;
+  s->via_reached = via_reached_;
+  s->paused = paused_;
   s->goal_status = goal_status_;
   s->goal_message = goal_message_;
   s->plan_status = plan_status_;

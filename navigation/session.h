@@ -37,6 +37,9 @@ struct SessionOptions {
   // Only laser points at least this far from the static map's obstacles count.
   double unexpected_distance_m = 0.1;
   double goal_tolerance_m = 0.15;
+  // A goal not reached this many simulated seconds after it was set fails
+  // ("out of time"); a long-running server sets goals all day. Time paused
+  // does not count.
   double max_time_s = 400.0;
 };
 
@@ -68,6 +71,8 @@ struct SessionSnapshot {
   std::vector<Pose2> path;
   std::optional<Pose2> goal;
   std::vector<Pose2> via;
+  size_t via_reached = 0;  // via points passed so far, in order
+  bool paused = false;
   GoalStatus goal_status = GoalStatus::kIdle;
   std::string goal_message;
   std::string plan_status;
@@ -95,6 +100,10 @@ class Session {
   // Checks a goal without driving to it (the server validates requests).
   planning::PlanResult CheckGoal(const Pose2& goal, const std::vector<Pose2>& via) const;
   void CancelGoal();
+  // While paused the robot stands still (the warm-up turn waits too); the
+  // filter keeps running and the goal is kept. VDA 5050 startPause/stopPause.
+  void SetPaused(bool paused) { paused_ = paused; }
+  bool paused() const { return paused_; }
 
   // Advances one laser period: drive, observe, filter, replan.
   void Step();
@@ -144,6 +153,8 @@ class Session {
   std::string goal_message_, plan_status_;
   double warmup_left_rad_ = 0.0;
   bool warmed_up_ = false;
+  bool paused_ = false;
+  double goal_set_t_ = 0.0;
   double last_replan_t_ = 0.0;
   int replans_ = 0;
   int collisions_seen_ = 0;

@@ -13,6 +13,8 @@ packages=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libcpp-httplib-dev nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libspdlog-dev
   zlib1g-dev
+  # MQTT for the VDA 5050 fleet interface; the broker and its clients for the tests
+  libmosquitto-dev mosquitto mosquitto-clients
   # tests and benchmarks (python3-jsonschema validates the VDA 5050 messages)
   libgtest-dev libgmock-dev libbenchmark-dev python3 python3-jsonschema curl
   # the browser test: Debian's chromium, driven by npm playwright-core

@@ -61,6 +61,7 @@ HttpServer::HttpServer(SessionRunner& runner, const OccupancyGrid& grid,
       field_(field),
       options_(std::move(options)),
       svr_(std::make_unique<httplib::Server>()) {
+  if (!options_.vehicle) options_.vehicle = std::make_shared<Vda5050Vehicle>(options_.fleet);
   static_map_png_ = MapPng(grid_, nullptr, false);
   // SSE clients each hold a worker while connected: a generous pool.
   svr_->new_task_queue = [] { return new httplib::ThreadPool(96); };
@@ -338,7 +339,7 @@ void HttpServer::Routes() {
     SendJson(res, OpenApi());
   });
   s.Get("/api/fleet/vda5050/state", [this](const httplib::Request&, httplib::Response& res) {
-    SendJson(res, Vda5050State(*runner_.Latest()->snapshot, options_.fleet, ++vda_header_));
+    SendJson(res, options_.vehicle->State(*runner_.Latest()->snapshot, ++vda_header_));
   });
   s.Get("/api/fleet/rmf/doors", [this](const httplib::Request&, httplib::Response& res) {
     SendJson(res, RmfDoors(*runner_.Latest()->snapshot));

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "server/session_runner.h"
+#include "server/vda5050.h"
 #include "server/views.h"
 
 namespace httplib {
@@ -26,6 +27,9 @@ struct ServerOptions {
   double heartbeat_s = 5.0;        // an SSE comment at least this often
   size_t max_body_bytes = 1 << 20;
   FleetIdentity fleet;
+  // The VDA 5050 vehicle whose state GET /api/fleet/vda5050/state shows;
+  // shared with the MQTT bridge when there is one (else made from `fleet`).
+  std::shared_ptr<Vda5050Vehicle> vehicle;
 };
 
 // The HTTP API of DESIGN.md on cpp-httplib, over a running SessionRunner.

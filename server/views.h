@@ -21,13 +21,6 @@ json ParticlesJson(const navigation::SessionSnapshot& s, size_t max);
 json MapJson(const OccupancyGrid& grid, const std::string& name);
 json PlanJson(const planning::PlanResult& r);
 
-struct FleetIdentity {
-  std::string manufacturer = "doornav";
-  std::string serial_number = "sim-001";
-  std::string map_id = "map";
-};
-// A VDA 5050 2.1 `state` message (validates against the official schema).
-json Vda5050State(const navigation::SessionSnapshot& s, const FleetIdentity& id, uint64_t header_id);
 // Open-RMF DoorState messages (rmf_door_msgs): closed 0, moving 1, open 2,
 // unknown 4 for a door the filter has never seen.
 json RmfDoors(const navigation::SessionSnapshot& s);

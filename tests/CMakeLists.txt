@@ -31,6 +31,8 @@ doornav_test(localization_test SOURCES localization/particle_filter_test.cc
 doornav_test(planning_test SOURCES planning/planner_test.cc LIBS doornav_planning)
 doornav_test(navigation_test SOURCES navigation/session_test.cc LIBS doornav_navigation)
 doornav_test(server_test SOURCES server/server_test.cc LIBS doornav_server)
+# VDA 5050 over MQTT against a real mosquitto broker the tests start.
+doornav_test(mqtt_test SOURCES server/mqtt_test.cc LIBS doornav_server)
 
 # The browser test (tests/web): Debian chromium driven by npm playwright-core
 # against a real `doornav serve`; screenshots land in build/screenshots.

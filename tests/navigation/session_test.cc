@@ -91,5 +91,28 @@ TEST(SessionTest, UnreachableGoalFailsWithAReason) {
   EXPECT_FALSE(session.Snapshot()->goal_message.empty());
 }
 
+TEST(SessionTest, TheTimeLimitCountsFromTheGoalAndPauseHoldsTheRobot) {
+  const Scenario s = LoadScenario(SourcePath("maps/corridor-partial.scenario.json"));
+  const RosMap map = LoadRosMap(s.map_file);
+  SessionOptions o;
+  o.particles = 500;
+  o.max_time_s = 5.0;
+  Session session(s, map.grid, o, 3);
+  // Longer than the limit without a goal (a server runs all day)...
+  while (session.time() < 8.0) session.Step();
+  // ...then a goal: it is driven, not failed as out of time.
+  ASSERT_EQ(session.SetGoal(Pose2(2.5, 1.0, 0.0), {}).status, planning::PlanStatus::kSuccess);
+  session.SetPaused(true);
+  const Pose2 held = session.trajectory().back();
+  for (int i = 0; i < 20; ++i) session.Step();
+  EXPECT_EQ(session.goal_status(), GoalStatus::kDriving);
+  EXPECT_TRUE(session.Snapshot()->paused);
+  EXPECT_DOUBLE_EQ(session.trajectory().back().x, held.x);
+  EXPECT_DOUBLE_EQ(session.trajectory().back().theta, held.theta);
+  session.SetPaused(false);
+  while (session.goal_status() == GoalStatus::kDriving) session.Step();
+  EXPECT_EQ(session.goal_status(), GoalStatus::kReached) << session.Snapshot()->goal_message;
+}
+
 }  // namespace
 }  // namespace doornav::navigation

@@ -276,13 +276,7 @@ TEST_F(ServerTest, Vda5050StateValidatesAgainstTheOfficialSchema) {
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const std::string out = ::testing::TempDir() + "doornav_vda_state.json";
   std::ofstream(out) << client_->Get("/api/fleet/vda5050/state")->body;
-  const std::string cmd =
-      "python3 -c \"import json, jsonschema, sys; "
-      "s = json.load(open(sys.argv[1])); d = json.load(open(sys.argv[2])); "
-      "jsonschema.Draft202012Validator.check_schema(s); "
-      "errs = list(jsonschema.Draft202012Validator(s).iter_errors(d)); "
-      "[print(e.message) for e in errs]; sys.exit(1 if errs else 0)\" " +
-      schema + " " + out;
+  const std::string cmd = "python3 " + SourcePath("tests/server/validate_vda5050.py") + " " + schema + " " + out;
   EXPECT_EQ(std::system(cmd.c_str()), 0);
 }
 
