@@ -14,6 +14,8 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 
 option(DOORNAV_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DOORNAV_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# libFuzzer binaries of tests/fuzz (clang; scripts/fuzz.sh sets this).
+option(DOORNAV_FUZZ "Build the libFuzzer targets" OFF)
 
 # Every dependency is a Debian package (scripts/setup.sh installs them).
 find_package(Threads REQUIRED)
@@ -48,6 +50,8 @@ add_subdirectory(app)
 if(DOORNAV_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+elseif(DOORNAV_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(DOORNAV_BUILD_BENCHMARKS)
   add_subdirectory(bench)

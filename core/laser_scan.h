@@ -24,9 +24,13 @@ struct LaserScan {
   double BeamAngle(int i) const { return angle_min_rad + i * angle_increment_rad; }
 
   // A usable return from an obstacle.
+  // A reading that hit something: finite, positive, inside [range_min,
+  // range_max), on a beam whose angle is finite (a scan with NaN angles has
+  // no valid beams at all).
   bool IsValid(int i) const {
     const float r = ranges_m[i];
-    return std::isfinite(r) && r >= range_min_m && r > 0.0f && r < range_max_m;
+    return std::isfinite(r) && r >= range_min_m && r > 0.0f && r < range_max_m &&
+           std::isfinite(angle_min_rad + angle_increment_rad);
   }
   // A finite reading at or past the maximum range: the beam saw nothing.
   bool IsMaxRange(int i) const {

@@ -1,5 +1,6 @@
 #include "core/pgm.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cstdlib>
 
@@ -64,7 +65,6 @@ GreyImage ParsePgm(const std::string& bytes, const std::string& name) {
   }
   if (maxval < 1 || maxval > 65535) throw InputError(name + ": bad PGM: maxval must be 1..65535");
   const size_t n = static_cast<size_t>(img.width) * img.height;
-  img.pixels.resize(n);
   auto scale = [maxval](long v) {
     return static_cast<uint8_t>(maxval == 255 ? v : (v * 255 + maxval / 2) / maxval);
   };
@@ -76,6 +76,7 @@ GreyImage ParsePgm(const std::string& bytes, const std::string& name) {
       throw InputError(name + ": bad PGM: truncated: " + std::to_string(available) + " of " +
                        std::to_string(n) + " pixels");
     }
+    img.pixels.resize(n);
     const auto* p = reinterpret_cast<const uint8_t*>(bytes.data() + c.pos());
     for (size_t i = 0; i < n; ++i) {
       const long v = bpp == 1 ? p[i] : (static_cast<long>(p[2 * i]) << 8) | p[2 * i + 1];
@@ -83,6 +84,14 @@ GreyImage ParsePgm(const std::string& bytes, const std::string& name) {
       img.pixels[i] = scale(v);
     }
   } else {
+    // Every pixel takes a byte at least: a header promising more than the
+    // file holds is refused before anything is allocated.
+    const size_t left = bytes.size() - std::min(bytes.size(), c.pos());
+    if (left < n) {
+      throw InputError(name + ": bad PGM: truncated: " + std::to_string(n) + " pixels promised, " +
+                       std::to_string(left) + " bytes left");
+    }
+    img.pixels.resize(n);
     for (size_t i = 0; i < n; ++i) {
       c.SkipSpace();
       if (c.AtEnd()) {

@@ -124,6 +124,11 @@ void ParticleFilter::AccumulateLogLikelihood(int begin, int end, double* log_lik
 
 bool ParticleFilter::Update(const Pose2& odom, const LaserScan& scan, const Pose2& robot_T_laser,
                             double t_s) {
+  if (!std::isfinite(odom.x) || !std::isfinite(odom.y) || !std::isfinite(odom.theta) ||
+      !std::isfinite(t_s)) {
+    ++rejected_odometry_;
+    return false;
+  }
   odom_ = odom;
   if (p_.size() == 0) return false;
   bool first = !have_odom_;
@@ -134,6 +139,11 @@ bool ParticleFilter::Update(const Pose2& odom, const LaserScan& scan, const Pose
   }
   const OdometryDelta delta = DecomposeMotion(last_update_odom_, odom);
   const double dtheta = std::abs(AngleDiff(odom.theta, last_update_odom_.theta));
+  if (!first && (delta.trans > options_.max_odom_step_m || dtheta > options_.max_odom_step_rad)) {
+    last_update_odom_ = odom;
+    ++rejected_odometry_;
+    return false;
+  }
   if (!first && delta.trans < options_.update_min_d_m && dtheta < options_.update_min_a_rad) {
     OnStationaryScan(scan, robot_T_laser, t_s - last_stationary_t_);
     last_stationary_t_ = t_s;

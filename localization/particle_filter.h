@@ -38,6 +38,12 @@ struct MclOptions {
   // Update only after this much motion (amcl update_min_d / update_min_a).
   double update_min_d_m = 0.1;
   double update_min_a_rad = 0.1;
+  // Odometry that claims more motion than this between two updates (a wheel
+  // slip, an odometry reset, a driver glitch) is not taken as motion: the
+  // filter re-bases on the new reading and keeps its particles. Odometry
+  // that is not finite is dropped.
+  double max_odom_step_m = 1.0;
+  double max_odom_step_rad = 1.5;
   // Beams used per update, evenly spaced over the scan (amcl max_beams).
   int beams = 60;
   // Neighbouring beams are not independent (they see the same wall), so the
@@ -122,6 +128,8 @@ class ParticleFilter {
   const std::vector<double>& weights() const { return weights_; }
   int size() const { return static_cast<int>(p_.size()); }
   int updates() const { return updates_; }
+  // Odometry readings dropped (not finite) or not taken as motion (a jump).
+  int rejected_odometry() const { return rejected_odometry_; }
   double last_update_ms() const { return last_update_ms_; }
   const UpdateTimings& last_timings() const { return timings_; }
   const MclOptions& options() const { return options_; }
@@ -191,6 +199,7 @@ class ParticleFilter {
   double log_w_slow_ = 0.0, log_w_fast_ = 0.0;
   bool have_avg_ = false;
   int updates_ = 0;
+  int rejected_odometry_ = 0;
   double last_update_ms_ = 0.0;
   UpdateTimings timings_;
 };

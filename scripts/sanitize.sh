@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds doornav with AddressSanitizer + UndefinedBehaviorSanitizer into
-# build-asan/ and runs the test suite there (the browser test excluded: it
-# drives a separate chromium process). Usage: scripts/sanitize.sh [ctest args]
+# build-asan/ and runs the whole test suite there (the browser test drives the
+# sanitized `doornav serve`). Any report fails the run. CI runs this.
+# Usage: scripts/sanitize.sh [ctest args]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 generator=()
@@ -12,4 +13,4 @@ cmake -S . -B build-asan "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 cmake --build build-asan --parallel "$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1
-ctest --test-dir build-asan --output-on-failure -E web_viewer "$@"
+ctest --test-dir build-asan --output-on-failure "$@"

@@ -1,4 +1,4 @@
-add_library(doornav_server http_server.cc mqtt_bridge.cc openapi.cc session_runner.cc vda5050.cc views.cc)
+add_library(doornav_server http_server.cc mqtt_bridge.cc openapi.cc requests.cc session_runner.cc vda5050.cc views.cc)
 target_include_directories(doornav_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(doornav_server PUBLIC doornav_navigation nlohmann_json::nlohmann_json
   Threads::Threads PRIVATE doornav_sim doornav_opencv spdlog::spdlog)

@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/json_io.h"
+#include "server/requests.h"
 
 namespace doornav::server {
 
@@ -36,20 +37,6 @@ std::string RouteOf(const std::string& path) {
   if (path.rfind("/api/doors/", 0) == 0) return "/api/doors/{id}";
   if (path.rfind("/api/", 0) == 0) return "other";
   return "static";
-}
-
-Pose2 PoseFromBody(const json& v, const std::string& where) {
-  if (!v.is_array() || v.size() < 2 || v.size() > 3) {
-    throw InputError(where + ": must be [x, y, theta]");
-  }
-  for (const json& x : v) {
-    if (!x.is_number()) throw InputError(where + ": must hold numbers");
-  }
-  const double th = v.size() == 3 ? v[2].get<double>() : 0.0;
-  if (!std::isfinite(v[0].get<double>()) || !std::isfinite(v[1].get<double>()) || !std::isfinite(th)) {
-    throw InputError(where + ": must be finite");
-  }
-  return {v[0].get<double>(), v[1].get<double>(), NormalizeAngle(th)};
 }
 
 }  // namespace
@@ -223,27 +210,14 @@ void HttpServer::Routes() {
     SendJson(res, PathJson(*runner_.Latest()->snapshot));
   });
   s.Post("/api/goal", [this](const httplib::Request& req, httplib::Response& res) {
-    json body;
+    GoalBody body;
     try {
-      body = json::parse(req.body);
-    } catch (const json::parse_error& e) {
-      return SendError(res, 400, "bad_json", std::string("body is not valid JSON: ") + e.what());
+      body = ParseGoalBody(req.body);
+    } catch (const BodyError& e) {
+      return SendError(res, 400, e.code(), e.what());
     }
-    Pose2 goal;
-    std::vector<Pose2> via;
-    try {
-      if (!body.is_object()) throw InputError("body: must be a JSON object");
-      if (!body.contains("goal")) throw InputError("goal: missing");
-      goal = PoseFromBody(body["goal"], "goal");
-      if (body.contains("via")) {
-        if (!body["via"].is_array()) throw InputError("via: must be an array of [x, y, theta]");
-        for (size_t i = 0; i < body["via"].size(); ++i) {
-          via.push_back(PoseFromBody(body["via"][i], "via[" + std::to_string(i) + "]"));
-        }
-      }
-    } catch (const InputError& e) {
-      return SendError(res, 400, "bad_request", e.what());
-    }
+    const Pose2 goal = body.goal;
+    const std::vector<Pose2> via = body.via;
     for (const Pose2& p : via) {
       if (!grid_.ContainsWorld(p.translation())) {
         return SendError(res, 422, "invalid_goal", "a via point lies outside the map");
@@ -279,17 +253,12 @@ void HttpServer::Routes() {
   });
   s.Post(R"(/api/doors/([^/]+))", [this](const httplib::Request& req, httplib::Response& res) {
     const std::string id = req.matches[1];
-    json body;
+    double angle = 0.0;
     try {
-      body = json::parse(req.body);
-    } catch (const json::parse_error& e) {
-      return SendError(res, 400, "bad_json", std::string("body is not valid JSON: ") + e.what());
+      angle = ParseDoorBody(req.body);
+    } catch (const BodyError& e) {
+      return SendError(res, 400, e.code(), e.what());
     }
-    if (!body.is_object() || !body.contains("angle") || !body["angle"].is_number() ||
-        !std::isfinite(body["angle"].get<double>())) {
-      return SendError(res, 400, "bad_request", "body must be {\"angle\": radians}");
-    }
-    const double angle = body["angle"].get<double>();
     auto fut = runner_.Submit<bool>(
         [id, angle](navigation::Session& s) { return s.CommandDoor(id, angle); });
     if (fut.wait_for(std::chrono::seconds(5)) != std::future_status::ready) {

@@ -27,7 +27,7 @@ doornav_test(cli_test SOURCES app/cli_test.cc app/experiment_test.cc LIBS doorna
 doornav_test(sim_test SOURCES sim/laser_sim_test.cc sim/simulator_test.cc
   LIBS doornav_sim doornav_opencv)
 doornav_test(localization_test SOURCES localization/particle_filter_test.cc
-  localization/door_filter_test.cc LIBS doornav_navigation doornav_sim doornav_localization)
+  localization/door_filter_test.cc localization/bad_input_test.cc LIBS doornav_navigation doornav_sim doornav_localization)
 doornav_test(planning_test SOURCES planning/planner_test.cc LIBS doornav_planning)
 doornav_test(navigation_test SOURCES navigation/session_test.cc LIBS doornav_navigation)
 doornav_test(server_test SOURCES server/server_test.cc LIBS doornav_server)
@@ -46,3 +46,6 @@ doornav_test(mapping_test SOURCES mapping/door_mapper_test.cc LIBS doornav_mappi
 add_test(NAME server_contracts COMMAND bash ${PROJECT_SOURCE_DIR}/tests/server/contract_test.sh
   $<TARGET_FILE:doornav> ${PROJECT_SOURCE_DIR})
 set_tests_properties(server_contracts PROPERTIES TIMEOUT 120)
+
+# Replays of the fuzz corpora (tests/fuzz; scripts/fuzz.sh fuzzes).
+add_subdirectory(fuzz)
