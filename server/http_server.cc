@@ -3,6 +3,7 @@
 #include <httplib.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -24,6 +25,21 @@ void SendError(httplib::Response& res, int status, const std::string& code,
 }
 
 void SendJson(httplib::Response& res, const json& j) { res.set_content(j.dump(), "application/json"); }
+
+// Compares in time that depends only on the lengths, so the token cannot be
+// guessed byte by byte from response times.
+bool SameSecret(const std::string& given, const std::string& expected) {
+  unsigned char diff = given.size() == expected.size() ? 0 : 1;
+  for (size_t i = 0; i < given.size(); ++i) {
+    diff |= static_cast<unsigned char>(given[i] ^ expected[i % std::max<size_t>(1, expected.size())]);
+  }
+  return diff == 0;
+}
+
+// Commands need a running session; reads keep showing its last snapshot.
+void SendSessionEnded(httplib::Response& res) {
+  SendError(res, 503, "session_ended", "the session has ended; only its last state is served");
+}
 
 // The route pattern a request path belongs to, for the metrics' labels.
 std::string RouteOf(const std::string& path) {
@@ -51,7 +67,7 @@ HttpServer::HttpServer(SessionRunner& runner, const OccupancyGrid& grid,
   if (!options_.vehicle) options_.vehicle = std::make_shared<Vda5050Vehicle>(options_.fleet);
   static_map_png_ = MapPng(grid_, nullptr, false);
   // SSE clients each hold a worker while connected: a generous pool.
-  svr_->new_task_queue = [] { return new httplib::ThreadPool(96); };
+  svr_->new_task_queue = [n = options_.worker_threads] { return new httplib::ThreadPool(n); };
   svr_->set_payload_max_length(options_.max_body_bytes);
   svr_->set_keep_alive_max_count(1000);
   // Small JSON answers on keep-alive connections: without this, Nagle and
@@ -160,7 +176,7 @@ void HttpServer::Routes() {
   // Every POST needs the token when one is set.
   s.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
     if (req.method == "POST" && !options_.token.empty() &&
-        req.get_header_value("Authorization") != "Bearer " + options_.token) {
+        !SameSecret(req.get_header_value("Authorization"), "Bearer " + options_.token)) {
       SendError(res, 401, "unauthorized", "POST requests need 'Authorization: Bearer <token>'");
       return httplib::Server::HandlerResponse::Handled;
     }
@@ -226,6 +242,7 @@ void HttpServer::Routes() {
     if (!grid_.ContainsWorld(goal.translation())) {
       return SendError(res, 422, "invalid_goal", "the goal lies outside the map");
     }
+    if (!runner_.running()) return SendSessionEnded(res);
     auto fut = runner_.Submit<planning::PlanResult>(
         [goal, via](navigation::Session& s) { return s.SetGoal(goal, via); });
     if (fut.wait_for(std::chrono::seconds(15)) != std::future_status::ready) {
@@ -259,6 +276,7 @@ void HttpServer::Routes() {
     } catch (const BodyError& e) {
       return SendError(res, 400, e.code(), e.what());
     }
+    if (!runner_.running()) return SendSessionEnded(res);
     auto fut = runner_.Submit<bool>(
         [id, angle](navigation::Session& s) { return s.CommandDoor(id, angle); });
     if (fut.wait_for(std::chrono::seconds(5)) != std::future_status::ready) {
@@ -268,9 +286,15 @@ void HttpServer::Routes() {
     SendJson(res, {{"id", id}, {"commanded_angle", angle}});
   });
   s.Get("/api/events", [this](const httplib::Request&, httplib::Response& res) {
+    // Each stream holds a worker thread: beyond the limit, refuse, so the
+    // API stays reachable.
+    if (sse_clients_.fetch_add(1) >= options_.max_sse_clients) {
+      --sse_clients_;
+      return SendError(res, 503, "too_many_streams",
+                       "at most " + std::to_string(options_.max_sse_clients) + " event streams at once");
+    }
     res.set_header("Cache-Control", "no-cache");
     res.set_header("X-Accel-Buffering", "no");
-    ++sse_clients_;
     auto last_seq = std::make_shared<uint64_t>(0);
     auto last_sent = std::make_shared<std::chrono::steady_clock::time_point>();
     auto last_any = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
@@ -278,7 +302,8 @@ void HttpServer::Routes() {
         "text/event-stream",
         [this, last_seq, last_sent, last_any](size_t, httplib::DataSink& sink) {
           using clock = std::chrono::steady_clock;
-          if (stopping_) return false;
+          // The stream ends with the server or the session.
+          if (stopping_ || !runner_.running()) return false;
           // Rate limit: at most sse_rate_hz events a second.
           const auto min_gap = std::chrono::duration<double>(1.0 / options_.sse_rate_hz);
           const auto wait = *last_sent + std::chrono::duration_cast<clock::duration>(min_gap) - clock::now();

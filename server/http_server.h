@@ -26,6 +26,11 @@ struct ServerOptions {
   double sse_rate_hz = 10.0;       // at most this many state events per second per client
   double heartbeat_s = 5.0;        // an SSE comment at least this often
   size_t max_body_bytes = 1 << 20;
+  // Every connection holds a worker while it is open (keep-alive, SSE).
+  int worker_threads = 160;
+  // Event streams at once; more are refused with 503 too_many_streams so
+  // that streams cannot take every worker.
+  int max_sse_clients = 100;
   FleetIdentity fleet;
   // The VDA 5050 vehicle whose state GET /api/fleet/vda5050/state shows;
   // shared with the MQTT bridge when there is one (else made from `fleet`).

@@ -101,7 +101,8 @@ json HttpServer::OpenApi() {
                                                            {{"id", {{"type", "string"}}}, {"commanded_angle", kNumber}}))},
                      {"400", ErrorResponse("bad JSON or no number 'angle'")},
                      {"401", ErrorResponse("token required")},
-                     {"404", ErrorResponse("no such door")}}}};
+                     {"404", ErrorResponse("no such door")},
+                     {"503", ErrorResponse("session busy or ended")}}}};
   paths["/api/pose"]["get"] = {{"summary", "Pose estimate, 3x3 covariance, converged"},
                                {"responses", {{"200", JsonResponse("pose", {{"$ref", "#/components/schemas/Pose"}})}}}};
   paths["/api/particles"]["get"] = {
@@ -125,11 +126,12 @@ json HttpServer::OpenApi() {
                      {"409", ErrorResponse("no path, or blocked by a closed door")},
                      {"413", ErrorResponse("body over 1 MiB")},
                      {"422", ErrorResponse("goal outside the map or in an obstacle")},
-                     {"503", ErrorResponse("planner timeout")}}}};
+                     {"503", ErrorResponse("planner timeout, session busy or ended")}}}};
   paths["/api/events"]["get"] = {
       {"summary", "Server-Sent Events: a 'state' event per update (at most 10 Hz), heartbeat comments"},
       {"responses", {{"200", {{"description", "event stream"},
-                              {"content", {{"text/event-stream", {{"schema", {{"type", "string"}}}}}}}}}}}};
+                              {"content", {{"text/event-stream", {{"schema", {{"type", "string"}}}}}}}}},
+                     {"503", ErrorResponse("too many event streams at once")}}}};
   paths["/metrics"]["get"] = {
       {"summary", "Prometheus metrics"},
       {"responses", {{"200", {{"description", "text exposition format"},

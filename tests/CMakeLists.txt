@@ -23,7 +23,7 @@ doornav_test(core_test
           core/occupancy_grid_test.cc core/door_test.cc core/ros_map_test.cc
           core/scenario_test.cc core/run_log_test.cc core/carmen_log_test.cc
   LIBS doornav_core doornav_opencv ZLIB::ZLIB)
-doornav_test(cli_test SOURCES app/cli_test.cc app/experiment_test.cc LIBS doornav_core)
+doornav_test(cli_test SOURCES app/cli_test.cc app/experiment_test.cc app/fault_test.cc LIBS doornav_core)
 doornav_test(sim_test SOURCES sim/laser_sim_test.cc sim/simulator_test.cc
   LIBS doornav_sim doornav_opencv)
 doornav_test(localization_test SOURCES localization/particle_filter_test.cc
@@ -49,3 +49,9 @@ set_tests_properties(server_contracts PROPERTIES TIMEOUT 120)
 
 # Replays of the fuzz corpora (tests/fuzz; scripts/fuzz.sh fuzzes).
 add_subdirectory(fuzz)
+
+# Bounded loopback load: wrk (64 connections) on /api/state and /api/map.png
+# while 50 SSE clients come and go; fails on any error or memory growth.
+add_test(NAME server_load COMMAND bash ${PROJECT_SOURCE_DIR}/bench/load.sh --check --seconds 4
+  $<TARGET_FILE:doornav>)
+set_tests_properties(server_load PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)

@@ -210,6 +210,7 @@ TEST(ParticleFilterTest, RecoversFromAKidnapWithInjection) {
                                {7.2, 4.3}, {7.2, 1.0}, {4.5, 1.0}, {1.0, 1.0}},
                               0.5);
   double recovered_at = -1, kidnapped_at = -1;
+  int kidnapped_update = 0, recovered_update = 0;
   for (int step = 0; step < 900 && !follower.done(); ++step) {
     for (int k = 0; k < 5; ++k) {
       const auto [v, w] = follower.Command(sim.true_pose());
@@ -220,6 +221,7 @@ TEST(ParticleFilterTest, RecoversFromAKidnapWithInjection) {
       sim.Teleport(Pose2(7.2, 4.0, -M_PI / 2));
       follower.Reset({{7.2, 4.0}, {7.2, 1.0}, {4.5, 1.0}, {2.0, 1.0}, {2.0, 3.5}, {4.8, 4.3}});
       kidnapped_at = sim.time();
+      kidnapped_update = f.updates();
     }
     const LogRecord r = sim.Observe();
     f.Update(r.odom, r.scan, r.robot_T_laser, r.t_s);
@@ -231,8 +233,12 @@ TEST(ParticleFilterTest, RecoversFromAKidnapWithInjection) {
     const double err = (f.Estimate().pose.translation() - r.truth->pose.translation()).norm();
     if (kidnapped_at > 0 && recovered_at < 0 && err < 0.3 && f.Estimate().converged) {
       recovered_at = sim.time();
+      recovered_update = f.updates();
     }
   }
+  std::printf("kidnap: relocalised %.1f s and %d filter updates after the teleport\n",
+              recovered_at - kidnapped_at, recovered_update - kidnapped_update);
+  RecordProperty("updates_to_recover", recovered_update - kidnapped_update);
   ASSERT_GT(kidnapped_at, 0);
   EXPECT_GT(recovered_at, kidnapped_at) << "never relocalized after the kidnap";
   EXPECT_LT(recovered_at - kidnapped_at, 40.0);

@@ -6,16 +6,10 @@ set -euo pipefail
 bin=$1
 repo=$2
 tmp=$(mktemp -d)
-trap 'kill "$pid" 2>/dev/null || true; rm -rf "$tmp"' EXIT
-"$bin" serve "$repo/maps/room-two-doors.scenario.json" --port 0 --log-level warn > "$tmp/out" &
-pid=$!
-for _ in $(seq 100); do
-  port=$(grep -o '127.0.0.1:[0-9]*' "$tmp/out" | cut -d: -f2 || true)
-  [[ -n "$port" ]] && break
-  sleep 0.1
-done
-[[ -n "$port" ]] || { echo "server did not start"; exit 1; }
-url="http://127.0.0.1:$port"
+source "$repo/scripts/serve_helper.sh"
+trap 'stop_server; rm -rf "$tmp"' EXIT
+start_server "$bin" "$repo/maps/room-two-doors.scenario.json"
+url=$server_url
 curl -sf "$url/api/state" > /dev/null
 curl -sf "$url/metrics" > "$tmp/metrics"
 promtool check metrics < "$tmp/metrics"

@@ -7,9 +7,11 @@
 #include <signal.h>
 #include <sys/wait.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <thread>
 
 #include "core/ros_map.h"
@@ -23,15 +25,17 @@ using doornav::testing::SourcePath;
 
 class ServerTest : public ::testing::Test {
  protected:
-  void Start(const std::string& scenario_name, const std::string& token = "") {
+  void Start(const std::string& scenario_name, const std::string& token = "",
+             const std::function<void(navigation::SessionOptions*)>& tune = {}) {
     scenario_ = LoadScenario(SourcePath("maps/" + scenario_name + ".scenario.json"));
     map_ = LoadRosMap(scenario_.map_file);
     navigation::SessionOptions o;
     o.particles = 1000;
+    if (tune) tune(&o);
     auto session = std::make_unique<navigation::Session>(scenario_, map_.grid, o, 1);
     const localization::LikelihoodField& field = session->filter().field();
     runner_ = std::make_unique<SessionRunner>(std::move(session), 4.0);
-    ServerOptions so;
+    ServerOptions so = server_options_;
     so.bind = "127.0.0.1";
     so.port = 0;
     so.token = token;
@@ -71,6 +75,7 @@ class ServerTest : public ::testing::Test {
     EXPECT_FALSE(j["error"]["message"].get<std::string>().empty());
   }
 
+  ServerOptions server_options_;  // tests may change it before Start()
   Scenario scenario_;
   RosMap map_;
   std::unique_ptr<SessionRunner> runner_;
@@ -278,6 +283,89 @@ TEST_F(ServerTest, Vda5050StateValidatesAgainstTheOfficialSchema) {
   std::ofstream(out) << client_->Get("/api/fleet/vda5050/state")->body;
   const std::string cmd = "python3 " + SourcePath("tests/server/validate_vda5050.py") + " " + schema + " " + out;
   EXPECT_EQ(std::system(cmd.c_str()), 0);
+}
+
+TEST_F(ServerTest, APlannerTimeoutIsAnsweredAndTheServerKeepsServing) {
+  // A planner with no time at all (RRT-Connect checks its budget before
+  // its first sample): every leg that is not a straight line times out, and
+  // these goals lie behind walls.
+  Start("room-two-doors", "", [](navigation::SessionOptions* o) {
+    o->warmup_turn_rad = 0.0;
+    o->planner.planner = "rrtconnect";
+    o->planner.time_budget_s = 1e-9;
+  });
+  ExpectError(Post("/api/goal", R"({"goal": [8.5, 5.5, 1.57]})"), 503, "planner_timeout");
+  EXPECT_EQ(GetJson("/api/health")["status"], "ok");
+  EXPECT_EQ(GetJson("/api/path")["status"], "failed");
+  // And again: the session still takes commands.
+  ExpectError(Post("/api/goal", R"({"goal": [3.0, 5.5, 1.57]})"), 503, "planner_timeout");
+  auto door = Post("/api/doors/left", R"({"angle": 0.3})");
+  ASSERT_TRUE(door);
+  EXPECT_EQ(door->status, 200);
+}
+
+TEST_F(ServerTest, ASessionThatEndsLeavesTheServerAnsweringReads) {
+  Start("corridor-partial");
+  // An SSE client is connected when the session ends: its stream ends.
+  httplib::Client sse("127.0.0.1", http_->port());
+  sse.set_read_timeout(10, 0);
+  std::atomic<int> events{0};
+  std::thread reader([&] {
+    sse.Get("/api/events", [&](const char* data, size_t n) {
+      if (std::string(data, n).find("event: state") != std::string::npos) ++events;
+      return true;
+    });
+  });
+  for (int i = 0; i < 100 && events == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_GT(events.load(), 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  runner_->Stop();
+  reader.join();  // returns once the server closed the stream
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));
+  const auto state = GetJson("/api/state");
+  EXPECT_EQ(state["doors"].size(), 10u);
+  ExpectError(Post("/api/goal", R"({"goal": [5.0, 1.0, 0.0]})"), 503, "session_ended");
+  ExpectError(Post("/api/doors/d1", R"({"angle": 0.3})"), 503, "session_ended");
+  EXPECT_EQ(GetJson("/api/health")["status"], "ok");
+}
+
+TEST_F(ServerTest, EventStreamsBeyondTheLimitAreRefused) {
+  server_options_.max_sse_clients = 2;
+  Start("corridor-partial");
+  std::atomic<bool> stop{false};
+  std::atomic<int> open{0};
+  std::vector<std::unique_ptr<httplib::Client>> clients;
+  std::vector<std::thread> readers;
+  for (int i = 0; i < 2; ++i) {
+    clients.push_back(std::make_unique<httplib::Client>("127.0.0.1", http_->port()));
+    readers.emplace_back([&, c = clients.back().get()] {
+      bool counted = false;
+      c->Get("/api/events", [&](const char*, size_t) {
+        if (!counted) ++open;
+        counted = true;
+        return !stop.load();
+      });
+    });
+  }
+  for (int i = 0; i < 200 && open < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_EQ(open.load(), 2);
+  ExpectError(client_->Get("/api/events"), 503, "too_many_streams");
+  EXPECT_EQ(GetJson("/api/health")["status"], "ok");  // the API stays reachable
+  stop = true;
+  for (auto& t : readers) t.join();
+  // Streams that left make room again.
+  for (int i = 0; i < 100; ++i) {
+    auto m = client_->Get("/metrics");
+    if (m && m->body.find("doornav_sse_clients 0") != std::string::npos) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  httplib::Client again("127.0.0.1", http_->port());
+  bool got = false;
+  again.Get("/api/events", [&](const char*, size_t) {
+    got = true;
+    return false;
+  });
+  EXPECT_TRUE(got);
 }
 
 TEST(ServeCommandTest, StartsPrintsItsAddressAndStopsCleanlyOnSigterm) {
