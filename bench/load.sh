@@ -7,7 +7,9 @@
 #
 # Usage: bench/load.sh [--check] [--seconds S] [--json REPORT] [BINARY]
 #   --check   exit 1 on any error (non-2xx, socket error, failed SSE client)
-#             or if RSS grows by more than 64 MiB (ctest server_load)
+#             or if RSS grows by more than 64 MiB (ctest server_load;
+#             DOORNAV_LOAD_RSS_GROWTH_MIB changes the bound: scripts/sanitize.sh
+#             raises it, as ASan's quarantine keeps freed memory resident)
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 bin="$repo/build/app/doornav"
@@ -107,7 +109,11 @@ if ((check)); then
   ((errors == 0)) || { echo "load: $errors HTTP errors" >&2; fail=1; }
   ((sse_bad == 0)) || { echo "load: $sse_bad SSE sessions failed" >&2; fail=1; }
   ((sse_ok > 0)) || { echo "load: no SSE session got an event" >&2; fail=1; }
-  ((rss_after - rss_before <= 64)) || { echo "load: RSS grew by $((rss_after - rss_before)) MiB" >&2; fail=1; }
+  growth_limit=${DOORNAV_LOAD_RSS_GROWTH_MIB:-64}
+  ((rss_after - rss_before <= growth_limit)) || {
+    echo "load: RSS grew by $((rss_after - rss_before)) MiB (limit $growth_limit)" >&2
+    fail=1
+  }
   ((fail == 0)) || exit 1
   echo "load: no errors, RSS flat"
 fi

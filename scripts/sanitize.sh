@@ -13,4 +13,7 @@ cmake -S . -B build-asan "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 cmake --build build-asan --parallel "$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1
+# ASan's quarantine keeps freed memory resident: the load test's RSS bound
+# means nothing here (it still runs, for memory errors under load).
+export DOORNAV_LOAD_RSS_GROWTH_MIB=4096
 ctest --test-dir build-asan --output-on-failure "$@"

@@ -19,6 +19,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev python3 python3-jsonschema curl
   # the browser test: Debian's chromium, driven by npm playwright-core
   chromium
+  # fuzzing (scripts/fuzz.sh): clang's libFuzzer and sanitizer runtimes
+  clang libclang-rt-14-dev
   # the experiments' plots
   gnuplot-nox
   # the server's contract and load checks: promtool (Prometheus), wrk

@@ -9,6 +9,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <ostream>
 
 #include "core/ros_map.h"
 #include "core/scenario.h"
@@ -74,6 +75,7 @@ bool Finite(const PoseEstimate& e) {
 }
 
 enum class Method { kMcl, kDoors };
+void PrintTo(Method m, std::ostream* os) { *os << (m == Method::kMcl ? "mcl" : "doors"); }
 
 class BadInputTest : public ::testing::TestWithParam<std::tuple<Method, size_t>> {};
 
