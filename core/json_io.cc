@@ -13,6 +13,9 @@ json Parse(const std::string& text, const std::string& file) {
     return json::parse(text, nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/true);
   } catch (const json::parse_error& e) {
     throw InputError(file + ": not valid JSON: byte " + std::to_string(e.byte));
+  } catch (const json::exception& e) {
+    // A number too large for a double (out_of_range 406), found by fuzzing.
+    throw InputError(file + ": not valid JSON: " + e.what());
   }
 }
 

@@ -138,8 +138,14 @@ RosMap LoadRosMap(const std::string& yaml_path) {
     GreyImage pgm = ParsePgm(bytes, image_path);
     image = cv::Mat(pgm.height, pgm.width, CV_8UC1, pgm.pixels.data()).clone();
   } else {
+    if (bytes.empty()) throw InputError(image_path + ": map image is empty");
     const std::vector<uchar> buffer(bytes.begin(), bytes.end());
-    image = cv::imdecode(buffer, cv::IMREAD_UNCHANGED);
+    try {
+      image = cv::imdecode(buffer, cv::IMREAD_UNCHANGED);
+    } catch (const cv::Exception&) {
+      // OpenCV asserts on some broken images (found by fuzzing).
+      image.release();
+    }
     if (image.empty()) {
       throw InputError(image_path + ": cannot decode map image (not a PGM or PNG file)");
     }

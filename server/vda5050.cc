@@ -210,6 +210,19 @@ void Vda5050Vehicle::ParseOrder(const json& j, std::vector<Node>* nodes, std::ve
 
 void Vda5050Vehicle::Refuse(const std::string& type, const std::string& description, References references) {
   errors_.push_back({type, "WARNING", description, std::move(references)});
+  // A master that keeps sending bad messages must not grow the state
+  // without bound (found by fuzzing): the oldest refusals go first.
+  if (errors_.size() > options_.max_errors) errors_.erase(errors_.begin());
+}
+
+void Vda5050Vehicle::TrimActionStates() {
+  // Kept until the next order, as the standard says, but not without bound:
+  // finished ones go first, oldest first.
+  while (action_states_.size() > options_.max_action_states) {
+    auto it = std::find_if(action_states_.begin(), action_states_.end(),
+                           [](const ActionState& a) { return a.status == "FINISHED" || a.status == "FAILED"; });
+    action_states_.erase(it != action_states_.end() ? it : action_states_.begin());
+  }
 }
 
 bool Vda5050Vehicle::Active() const { return traversed_ < nodes_.size(); }
@@ -258,6 +271,7 @@ VehicleCommand Vda5050Vehicle::OnOrder(const std::string& payload, const navigat
       order_update_id_ = static_cast<int>(update_id);
       errors_.clear();
       action_states_.insert(action_states_.end(), actions.begin(), actions.end());
+      TrimActionStates();
       return Drive(s);
     }
     if (Active()) {
@@ -272,6 +286,7 @@ VehicleCommand Vda5050Vehicle::OnOrder(const std::string& payload, const navigat
     traversed_ = 0;
     errors_.clear();
     action_states_ = std::move(actions);  // kept until a new order arrives
+    TrimActionStates();
     const Node& first = nodes_[0];
     const double tolerance = std::max(options_.start_tolerance_m, first.allowed_deviation_m);
     if ((first.pose.translation() - s.estimate.pose.translation()).norm() <= tolerance) traversed_ = 1;
@@ -366,6 +381,7 @@ VehicleCommand Vda5050Vehicle::OnInstantActions(const std::string& payload,
              {{"actionId", st.id}, {"field", "actionType"}});
     }
     action_states_.push_back(st);
+    TrimActionStates();
   }
   return c;
 }

@@ -51,6 +51,10 @@ struct FleetIdentity {
 struct Vda5050Options {
   // A first node this close to the robot counts as reached at once.
   double start_tolerance_m = 0.5;
+  // Bounds on what the state carries: the latest refusals, and action
+  // states (finished ones are dropped first once there are more).
+  size_t max_errors = 16;
+  size_t max_action_states = 64;
 };
 
 // What the session should do after a message: set a goal through `via`,
@@ -123,6 +127,7 @@ class Vda5050Vehicle {
   void Refuse(const std::string& type, const std::string& description,
               std::vector<std::pair<std::string, std::string>> references);
   bool Active() const;  // nodes or edges left to traverse
+  void TrimActionStates();
   json StateLocked(const navigation::SessionSnapshot& s, uint64_t header_id) const;
 
   FleetIdentity id_;

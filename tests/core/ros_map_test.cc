@@ -168,6 +168,16 @@ TEST_F(RosMapTest, ErrorsNameTheFileAndKey) {
             std::string::npos);
   EXPECT_EQ(ExpectError((dir_ / "missing.yaml").string()),
             (dir_ / "missing.yaml").string() + ": cannot open map YAML");
+  // Found by fuzzing: an empty image made OpenCV throw its own exception.
+  Write("empty.pgm", "");
+  EXPECT_EQ(ExpectError(Write("j.yaml", "image: empty.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n")),
+            (dir_ / "empty.pgm").string() + ": map image is empty");
+  // A P2 header promising more pixels than the file holds is refused before
+  // anything is allocated.
+  Write("huge.pgm", "P2\n20000 20000\n255\n0 0 0\n");
+  EXPECT_NE(ExpectError(Write("k.yaml", "image: huge.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n"))
+                .find("truncated: 400000000 pixels promised"),
+            std::string::npos);
 }
 
 TEST_F(RosMapTest, LoadsRealTurtlebotOfficeMap) {

@@ -75,6 +75,9 @@ TEST(ScenarioTest, GoalsReplaceRoute) {
 TEST(ScenarioTest, ErrorsNameFileAndKey) {
   const std::string f = "maps/x.scenario.json";
   EXPECT_EQ(ErrorOf("{"), f + ": not valid JSON: byte 2");
+  // Found by fuzzing: a number too large for a double escaped as nlohmann's
+  // out_of_range instead of an InputError.
+  EXPECT_NE(ErrorOf(R"({"seed": 1e999})").find(f + ": not valid JSON:"), std::string::npos);
   EXPECT_EQ(ErrorOf("[]"), f + ": must be a JSON object");
   EXPECT_EQ(ErrorOf(R"({"robot": {"start": [1, 2, 0]}, "route": [[5, 1]]})"), f + ": map: missing");
   EXPECT_EQ(ErrorOf(R"({"map": "m.yaml", "route": [[5, 1]]})"), f + ": robot: missing");

@@ -267,6 +267,17 @@ TEST_F(VehicleTest, InstantActions) {
   EXPECT_EQ(Reference(FindError(State(), "validationError"), "field"), "actions[0].actionId");
 }
 
+TEST_F(VehicleTest, AMasterSendingBadMessagesDoesNotGrowTheStateWithoutBound) {
+  for (int i = 0; i < 1000; ++i) {
+    vehicle_.OnOrder("{bad", snap_);
+    vehicle_.OnInstantActions(InstantAction("stateRequest", "s" + std::to_string(i)).dump(), snap_);
+  }
+  const json st = State();
+  EXPECT_EQ(st["errors"].size(), Vda5050Options{}.max_errors);
+  EXPECT_EQ(st["actionStates"].size(), Vda5050Options{}.max_action_states);
+  EXPECT_EQ(st["actionStates"].back()["actionId"], "s999");  // the latest are kept
+}
+
 TEST(MqttAddressTest, ParsesHostAndPortAndNamesBadValues) {
   const MqttOptions o = ParseMqttAddress("broker.local:1884");
   EXPECT_EQ(o.host, "broker.local");
