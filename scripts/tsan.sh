@@ -14,5 +14,6 @@ cmake --build build-tsan --parallel "$(nproc)" --target server_test mqtt_test na
 # halt_on_error: the first race fails the test that met it. Third-party
 # libraries built without TSan (libmosquitto, cpp-httplib's .so) are covered
 # only where their calls pass through our code.
-export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 history_size=4"
+# scripts/tsan.supp silences reports inside third-party code only (GDAL).
+export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 history_size=4 suppressions=$PWD/scripts/tsan.supp"
 ctest --test-dir build-tsan --output-on-failure -R "^(ServerTest|ServeCommandTest|MqttTest|MqttProcessTest|VehicleTest|SessionTest)\." "$@"

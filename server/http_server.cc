@@ -96,11 +96,20 @@ bool HttpServer::Bind() {
   return true;
 }
 
-void HttpServer::Listen() { svr_->listen_after_bind(); }
+void HttpServer::Listen() {
+  listen_entered_ = true;
+  if (!stopping_) svr_->listen_after_bind();
+  listen_done_ = true;
+}
 
 void HttpServer::Stop() {
+  // httplib's stop() does nothing until listen has marked itself running,
+  // so a stop that comes early (a SIGTERM right at start) would be lost and
+  // Listen() would serve forever: wait for it to run (or to have returned).
   stopping_ = true;
-  if (svr_) svr_->stop();
+  if (!listen_entered_) return;  // Listen() will see stopping_ and not start
+  while (!listen_done_ && !svr_->is_running()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  svr_->stop();
 }
 
 void HttpServer::Count(const std::string& route, int status) {

@@ -67,6 +67,8 @@ class HttpServer {
   int port_ = 0;
   std::string error_;
   std::atomic<bool> stopping_{false};
+  std::atomic<bool> listen_entered_{false};
+  std::atomic<bool> listen_done_{false};
   std::atomic<uint64_t> vda_header_{0};
   std::atomic<int> sse_clients_{0};
   std::string static_map_png_;

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <future>
 #include <thread>
 
 #include "core/ros_map.h"
@@ -366,6 +367,34 @@ TEST_F(ServerTest, EventStreamsBeyondTheLimitAreRefused) {
     return false;
   });
   EXPECT_TRUE(got);
+}
+
+TEST_F(ServerTest, AStopBeforeListeningIsNotLost) {
+  // A SIGTERM right at start reaches Stop() before Listen() runs; httplib
+  // alone would forget it and serve forever (seen under TSan).
+  scenario_ = LoadScenario(SourcePath("maps/room-two-doors.scenario.json"));
+  map_ = LoadRosMap(scenario_.map_file);
+  navigation::SessionOptions o;
+  o.particles = 200;
+  auto session = std::make_unique<navigation::Session>(scenario_, map_.grid, o, 1);
+  const localization::LikelihoodField& field = session->filter().field();
+  runner_ = std::make_unique<SessionRunner>(std::move(session), 1.0);
+  ServerOptions so;
+  so.port = 0;
+  so.web_dir = SourcePath("web");
+  http_ = std::make_unique<HttpServer>(*runner_, map_.grid, field, so);
+  ASSERT_TRUE(http_->Bind());
+  http_->Stop();
+  auto listened = std::async(std::launch::async, [this] { http_->Listen(); });
+  EXPECT_EQ(listened.wait_for(std::chrono::seconds(5)), std::future_status::ready);
+  // And a stop racing a Listen() that has just begun is not lost either.
+  for (int i = 0; i < 20; ++i) {
+    auto h = std::make_unique<HttpServer>(*runner_, map_.grid, field, so);
+    ASSERT_TRUE(h->Bind());
+    auto f = std::async(std::launch::async, [&h] { h->Listen(); });
+    h->Stop();
+    ASSERT_EQ(f.wait_for(std::chrono::seconds(5)), std::future_status::ready) << "run " << i;
+  }
 }
 
 TEST(ServeCommandTest, StartsPrintsItsAddressAndStopsCleanlyOnSigterm) {
