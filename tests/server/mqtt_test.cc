@@ -381,6 +381,7 @@ class Probe {
     std::string topic;
     json body;
     bool retained;
+    Clock::time_point at;
   };
   explicit Probe(int port) {
     mosquitto_lib_init();
@@ -394,7 +395,7 @@ class Probe {
                                           static_cast<size_t>(msg->payloadlen)),
                               nullptr, false);
       std::lock_guard<std::mutex> lock(p->mutex_);
-      p->messages_.push_back({msg->topic, body, msg->retain});
+      p->messages_.push_back({msg->topic, body, msg->retain, Clock::now()});
     });
     mosquitto_reconnect_delay_set(m_, 1, 1, false);
     mosquitto_connect_async(m_, "127.0.0.1", port, 10);
@@ -602,6 +603,33 @@ TEST_F(MqttTest, PausesResumesAndCancels) {
     return false;
   }, 10, before), 0);
   ExpectSchemaValid(probe.Messages(), "state", "state.schema");
+}
+
+TEST_F(MqttTest, StateIsRepublishedAtTheIntervalWhenNothingChanges) {
+  ASSERT_TRUE(broker_.Start());
+  Probe probe(broker_.port());
+  MqttOptions mo;
+  mo.state_interval_s = 0.5;  // VDA 5050 asks for at least every 30 s; shortened to test it
+  StartVehicle(mo);
+  ASSERT_GE(probe.WaitFor(Topic("connection"), ConnectionIs("ONLINE"), 10), 0);
+  // Idle after the warm-up turn: no order, nothing moving.
+  ASSERT_GE(probe.WaitFor(Topic("state"), [](const json& s) { return s["driving"] == false; }, 30), 0);
+  const size_t from = probe.Count();
+  std::this_thread::sleep_for(std::chrono::milliseconds(3000));
+  int in_window = 0;
+  double max_gap_s = 0.0;
+  const auto msgs = probe.Messages();
+  Clock::time_point prev{};
+  for (size_t i = from; i < msgs.size(); ++i) {
+    if (msgs[i].topic != Topic("state")) continue;
+    if (prev != Clock::time_point{}) {
+      max_gap_s = std::max(max_gap_s, std::chrono::duration<double>(msgs[i].at - prev).count());
+    }
+    prev = msgs[i].at;
+    ++in_window;
+  }
+  EXPECT_GE(in_window, 4);
+  EXPECT_LT(max_gap_s, 1.0);
 }
 
 TEST_F(MqttTest, StartsBeforeTheBrokerAndSurvivesItsRestart) {
