@@ -148,10 +148,16 @@ void MqttBridge::OnDisconnect(mosquitto*, void* self, int rc) {
 
 void MqttBridge::OnMessage(mosquitto*, void* self, const mosquitto_message* msg) {
   auto* b = static_cast<MqttBridge*>(self);
+  const size_t size = static_cast<size_t>(msg->payloadlen);
+  Inbound in{msg->topic, "", size};
+  if (size <= b->options_.max_payload_bytes) in.payload.assign(static_cast<const char*>(msg->payload), size);
   {
     std::lock_guard<std::mutex> lock(b->mutex_);
-    b->inbound_.push_back({msg->topic, std::string(static_cast<const char*>(msg->payload),
-                                                   static_cast<size_t>(msg->payloadlen))});
+    if (b->inbound_.size() >= b->options_.max_inbound) {
+      b->inbound_.pop_front();
+      spdlog::warn("mqtt: more than {} messages waiting; dropped the oldest", b->options_.max_inbound);
+    }
+    b->inbound_.push_back(std::move(in));
   }
   b->wake_.notify_all();
 }
@@ -168,6 +174,13 @@ void MqttBridge::OnPublish(mosquitto*, void* self, int mid) {
 void MqttBridge::Handle(const Inbound& in) {
   const auto latest = runner_.Latest();
   VehicleCommand c;
+  const bool known = in.topic == Topic("order") || in.topic == Topic("instantActions");
+  if (known && in.size > options_.max_payload_bytes) {
+    vehicle_->RefuseMessage(in.topic.substr(in.topic.rfind('/') + 1),
+                            "payload: " + std::to_string(in.size) + " bytes, more than the " +
+                                std::to_string(options_.max_payload_bytes) + " taken");
+    return;
+  }
   if (in.topic == Topic("order")) {
     c = vehicle_->OnOrder(in.payload, *latest->snapshot);
   } else if (in.topic == Topic("instantActions")) {

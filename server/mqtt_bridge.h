@@ -42,6 +42,10 @@ struct MqttOptions {
   double state_interval_s = 30.0;  // VDA 5050: at least every 30 s
   // Reconnect backoff: 1, 4, 9, ... seconds up to this many.
   int reconnect_max_s = 8;
+  // Messages larger than this are refused unread (validationError); more
+  // than max_inbound waiting are dropped, oldest first (a flooding master).
+  size_t max_payload_bytes = 1 << 20;
+  size_t max_inbound = 256;
 };
 
 // Parses "HOST:PORT"; throws InputError naming the value.
@@ -64,6 +68,7 @@ class MqttBridge {
  private:
   struct Inbound {
     std::string topic, payload;
+    size_t size = 0;  // the payload's size as received (payload empty when too large)
   };
   static void OnConnect(mosquitto* m, void* self, int rc);
   static void OnDisconnect(mosquitto* m, void* self, int rc);

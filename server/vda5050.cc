@@ -225,6 +225,11 @@ void Vda5050Vehicle::TrimActionStates() {
   }
 }
 
+void Vda5050Vehicle::RefuseMessage(const std::string& topic, const std::string& why) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Refuse("validationError", why, {{"topic", topic}, {"field", "payload"}});
+}
+
 bool Vda5050Vehicle::Active() const { return traversed_ < nodes_.size(); }
 
 VehicleCommand Vda5050Vehicle::OnOrder(const std::string& payload, const navigation::SessionSnapshot& s) {

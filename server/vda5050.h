@@ -80,6 +80,8 @@ class Vda5050Vehicle {
   void OnPlanned();
   // An `instantActions` message.
   VehicleCommand OnInstantActions(const std::string& payload, const navigation::SessionSnapshot& s);
+  // Refuses a message on `topic` unread (validationError), e.g. too large.
+  void RefuseMessage(const std::string& topic, const std::string& why);
   // Follows the order's progress in a new snapshot (nodes reached, the goal
   // replaced over HTTP).
   void Track(const navigation::SessionSnapshot& s);

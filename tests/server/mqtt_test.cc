@@ -562,6 +562,16 @@ TEST_F(MqttTest, RefusesABadOrderInItsState) {
   EXPECT_EQ(Reference(FindError(st, "orderError"), "field"), "nodes[1].nodePosition");
   EXPECT_EQ(st["orderId"], "");
   EXPECT_TRUE(st["nodeStates"].empty());
+  // An order too large to read is refused unread.
+  json huge = Order("o2", 0, {{"n0", 1.0, 1.0}, {"n1", 2.5, 1.0}});
+  huge["nodes"][0]["nodeDescription"] = std::string(2 << 20, 'x');
+  probe.Publish(Topic("order"), huge);
+  const int j = probe.WaitFor(Topic("state"), [](const json& s) {
+    const json e = FindError(s, "validationError");
+    return !e.is_null() && e["errorDescription"].get<std::string>().find("bytes, more than") != std::string::npos;
+  }, 10);
+  ASSERT_GE(j, 0);
+  EXPECT_EQ(probe.Messages()[static_cast<size_t>(j)].body["orderId"], "");
   ExpectSchemaValid(probe.Messages(), "state", "state.schema");
 }
 
