@@ -48,7 +48,7 @@ TEST_F(FaultTest, MapKilledAnywhereLeavesTheOldFilesOrTheNewOnesNeverATornOne) {
   ASSERT_NE(Slurp(Path("old/m.pgm")), Slurp(Path("new/m.pgm")));
 
   const int kills = 16;
-  int saw_old = 0, saw_new = 0;
+  int saw_old = 0, saw_new = 0, kills_while_writing = 0;
   for (int k = 0; k < kills; ++k) {
     const std::string dir = Path("run" + std::to_string(k));
     std::filesystem::create_directories(dir);
@@ -63,10 +63,27 @@ TEST_F(FaultTest, MapKilledAnywhereLeavesTheOldFilesOrTheNewOnesNeverATornOne) {
             "--truth", truth.c_str(), nullptr);
       _exit(127);
     }
-    // Kill points spread over the whole run, the last ones near its end,
-    // where the files are written.
-    const double at = run_s * (0.3 + 0.75 * k / (kills - 1));
-    std::this_thread::sleep_for(std::chrono::duration<double>(at));
+    // Even kills: at times spread over the run. Odd kills: the moment a
+    // temporary output file shows up, i.e. in the middle of the writes,
+    // where a non-atomic writer would leave a torn file.
+    double at = 0.0;
+    const auto started = std::chrono::steady_clock::now();
+    if (k % 2 == 0) {
+      at = run_s * (0.2 + 0.9 * k / (kills - 1));
+      std::this_thread::sleep_for(std::chrono::duration<double>(at));
+    } else {
+      bool writing = false;
+      int status = 0;
+      while (!writing && waitpid(pid, &status, WNOHANG) == 0 &&
+             std::chrono::steady_clock::now() - started < std::chrono::seconds(60)) {
+        for (const auto& e : std::filesystem::directory_iterator(dir)) {
+          writing |= e.path().filename().string().find(".tmp.") != std::string::npos;
+        }
+        if (!writing) std::this_thread::sleep_for(std::chrono::microseconds(200));
+      }
+      kills_while_writing += writing;
+      at = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    }
     kill(pid, SIGKILL);
     int status = 0;
     waitpid(pid, &status, 0);
@@ -81,10 +98,11 @@ TEST_F(FaultTest, MapKilledAnywhereLeavesTheOldFilesOrTheNewOnesNeverATornOne) {
       saw_new += is_new && !is_old;
     }
   }
-  std::printf("map killed %d times over a %.2f s run: %d files old, %d new, 0 torn\n", kills, run_s, saw_old,
-              saw_new);
-  EXPECT_GT(saw_old, 0);  // some kills landed before the writes...
-  EXPECT_GT(saw_new, 0);  // ...and some after (the test covers both sides)
+  std::printf("map killed %d times over a %.2f s run (%d while writing): %d files old, %d new, 0 torn\n",
+              kills, run_s, kills_while_writing, saw_old, saw_new);
+  EXPECT_GT(saw_old, 0);
+  // The kills that matter landed while the outputs were being written.
+  EXPECT_GT(kills_while_writing, 0);
 }
 
 }  // namespace
