@@ -35,22 +35,27 @@ sleep 1
 rss_before=$(server_rss_mib)
 echo "cores: $(nproc); server: doornav serve (corridor-partial, session running); RSS $rss_before MiB"
 
-# 50 SSE clients, each reconnecting until told to stop; a client that cannot
-# connect or is cut off with an error counts as failed (curl exit 28 is our
-# own --max-time: the client leaving).
+# 50 SSE clients, each reconnecting until told to stop. curl exit 28 is our
+# own --max-time (the client leaving): with an event received the session
+# counts as good, without one (left before the first event came, possible
+# for a 0.3 s client on a loaded machine) as early. Any other exit (refused,
+# reset, an HTTP error status with -f) is a failure.
 sse_client() {
-  local i=$1 ok=0 bad=0
+  local i=$1 ok=0 early=0 bad=0
   while [[ ! -f "$tmp/stop" ]]; do
     local t rc=0
     t=$(awk -v r="$RANDOM" 'BEGIN { printf "%.1f", 0.3 + (r % 18) / 10 }')
-    curl -sN --max-time "$t" -o "$tmp/sse_$i.out" "$server_url/api/events" || rc=$?
-    if [[ $rc -eq 28 ]] && grep -q "event: state" "$tmp/sse_$i.out"; then
+    rm -f "$tmp/sse_$i.out"
+    curl -sfN --max-time "$t" -o "$tmp/sse_$i.out" "$server_url/api/events" || rc=$?
+    if [[ $rc -ne 28 ]]; then
+      bad=$((bad + 1))
+    elif [[ -f "$tmp/sse_$i.out" ]] && grep -q "event: state" "$tmp/sse_$i.out"; then
       ok=$((ok + 1))
     else
-      bad=$((bad + 1))
+      early=$((early + 1))
     fi
   done
-  echo "$ok $bad" > "$tmp/sse_$i.count"
+  echo "$ok $early $bad" > "$tmp/sse_$i.count"
 }
 sse_pids=()
 for i in $(seq 50); do
@@ -76,27 +81,30 @@ run_wrk /api/map.png
 touch "$tmp/stop"
 wait "${sse_pids[@]}" 2>/dev/null || true
 sse_ok=0
+sse_early=0
 sse_bad=0
 for i in $(seq 50); do
-  read -r ok bad < "$tmp/sse_$i.count"
+  read -r ok early bad < "$tmp/sse_$i.count"
   sse_ok=$((sse_ok + ok))
+  sse_early=$((sse_early + early))
   sse_bad=$((sse_bad + bad))
 done
 sleep 1
 rss_after=$(server_rss_mib)
 curl -sf "$server_url/api/health" > /dev/null || { echo "load: server not healthy after the run" >&2; exit 1; }
-echo "SSE: 50 clients, $sse_ok sessions with events, $sse_bad failed"
+echo "SSE: 50 clients, $sse_ok sessions with events, $sse_early left before the first, $sse_bad failed"
 echo "server RSS: $rss_before MiB before, $rss_after MiB after"
 
 errors=$(awk '{s += $5 + $6} END {print s + 0}' "$tmp/results")
 if [[ -n "$report" ]]; then
-  python3 - "$tmp/results" "$report" "$sse_ok" "$sse_bad" "$rss_before" "$rss_after" "$secs" <<'PY'
+  python3 - "$tmp/results" "$report" "$sse_ok" "$sse_bad" "$rss_before" "$rss_after" "$secs" "$sse_early" <<'PY'
 import json, os, sys
 rows = [l.split() for l in open(sys.argv[1])]
 out = {"cores": os.cpu_count(), "seconds_per_route": float(sys.argv[7]), "connections": 64,
        "routes": {r[0]: {"requests_per_s": float(r[1]), "p50": r[2], "p99": r[3],
                          "non_2xx": int(r[4]), "socket_errors": int(r[5])} for r in rows},
-       "sse": {"clients": 50, "sessions": int(sys.argv[3]), "failed": int(sys.argv[4])},
+       "sse": {"clients": 50, "sessions": int(sys.argv[3]), "failed": int(sys.argv[4]),
+               "left_before_first_event": int(sys.argv[8])},
        "rss_mib": {"before": int(sys.argv[5]), "after": int(sys.argv[6])}}
 tmp = sys.argv[2] + ".tmp"
 with open(tmp, "w") as f:
