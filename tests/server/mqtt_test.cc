@@ -333,6 +333,19 @@ pid_t Spawn(const std::vector<std::string>& argv, const std::string& log) {
   return pid;
 }
 
+// Waits up to `timeout_s` for `pid` to exit; false (and the process killed)
+// if it did not, so a hang fails the test instead of stalling the suite.
+bool WaitExit(pid_t pid, int* status, double timeout_s) {
+  const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
+  while (Clock::now() < end) {
+    if (waitpid(pid, status, WNOHANG) == pid) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, status, 0);
+  return false;
+}
+
 void Reap(pid_t pid, int sig) {
   if (pid <= 0) return;
   kill(pid, sig);
@@ -710,8 +723,9 @@ TEST_F(MqttProcessTest, OfflineOnACleanStop) {
   ASSERT_GE(probe.WaitFor(TopicOf("clean-1", "connection"), ConnectionIs("ONLINE"), 20), 0);
   kill(pids_[0], SIGTERM);
   int status = 0;
-  waitpid(pids_[0], &status, 0);
+  const bool exited = WaitExit(pids_[0], &status, 30);
   pids_.clear();
+  ASSERT_TRUE(exited) << "serve did not stop within 30 s of SIGTERM";
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
   EXPECT_GE(probe.WaitFor(TopicOf("clean-1", "connection"), ConnectionIs("OFFLINE"), 10), 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));

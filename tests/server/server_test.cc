@@ -421,7 +421,17 @@ TEST(ServeCommandTest, StartsPrintsItsAddressAndStopsCleanlyOnSigterm) {
   EXPECT_EQ(r->status, 200);
   kill(pid, SIGTERM);
   int status = 0;
-  waitpid(pid, &status, 0);
+  // Bounded: a hang fails the test instead of stalling the suite.
+  bool exited = false;
+  for (int i = 0; i < 1500 && !exited; ++i) {
+    exited = waitpid(pid, &status, WNOHANG) == pid;
+    if (!exited) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (!exited) {
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+  }
+  ASSERT_TRUE(exited) << "serve did not stop within 30 s of SIGTERM";
   EXPECT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 0);
 }
