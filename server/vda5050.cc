@@ -230,6 +230,23 @@ void Vda5050Vehicle::RefuseMessage(const std::string& topic, const std::string& 
   Refuse("validationError", why, {{"topic", topic}, {"field", "payload"}});
 }
 
+size_t Vda5050Vehicle::LastBase() const {
+  // The base comes first (ParseOrder refuses a released node after the
+  // horizon), so the end of the base is the last released node.
+  size_t last = 0;
+  for (size_t i = 0; i < nodes_.size(); ++i) {
+    if (nodes_[i].released) last = i;
+  }
+  return last;
+}
+
+void Vda5050Vehicle::EndOrder() {
+  // Nothing is left to traverse; the nodes passed stay (lastNodeId).
+  nodes_.resize(traversed_);
+  edges_.resize(traversed_ > 0 ? traversed_ - 1 : 0);
+  goal_set_.reset();
+}
+
 bool Vda5050Vehicle::Active() const { return traversed_ < nodes_.size(); }
 
 VehicleCommand Vda5050Vehicle::OnOrder(const std::string& payload, const navigation::SessionSnapshot& s) {
@@ -260,10 +277,7 @@ VehicleCommand Vda5050Vehicle::OnOrder(const std::string& payload, const navigat
       }
       if (update_id == order_update_id_) return {};  // already known: ignored
       // An update starts at the current base's last node (the stitching node).
-      size_t last_base = 0;
-      for (size_t i = 0; i < nodes_.size(); ++i) {
-        if (nodes_[i].released) last_base = i;
-      }
+      const size_t last_base = LastBase();
       if (nodes[0].id != nodes_[last_base].id || nodes[0].sequence != nodes_[last_base].sequence) {
         throw OrderRefused{"orderUpdateError", "nodes[0]",
                            "nodes[0]: an update must start at the last base node '" + nodes_[last_base].id +
@@ -277,7 +291,7 @@ VehicleCommand Vda5050Vehicle::OnOrder(const std::string& payload, const navigat
       errors_.clear();
       action_states_.insert(action_states_.end(), actions.begin(), actions.end());
       TrimActionStates();
-      return Drive(s);
+      return Drive();
     }
     if (Active()) {
       throw OrderRefused{"orderUpdateError", "orderId",
@@ -295,7 +309,7 @@ VehicleCommand Vda5050Vehicle::OnOrder(const std::string& payload, const navigat
     const Node& first = nodes_[0];
     const double tolerance = std::max(options_.start_tolerance_m, first.allowed_deviation_m);
     if ((first.pose.translation() - s.estimate.pose.translation()).norm() <= tolerance) traversed_ = 1;
-    return Drive(s);
+    return Drive();
   } catch (const OrderRefused& e) {
     refs.push_back({"field", e.field});
     Refuse(e.type, e.description, refs);
@@ -306,13 +320,10 @@ VehicleCommand Vda5050Vehicle::OnOrder(const std::string& payload, const navigat
   }
 }
 
-VehicleCommand Vda5050Vehicle::Drive(const navigation::SessionSnapshot&) {
+VehicleCommand Vda5050Vehicle::Drive() {
   VehicleCommand c;
-  size_t last_base = traversed_;
-  for (size_t i = traversed_; i < nodes_.size(); ++i) {
-    if (nodes_[i].released) last_base = i;
-  }
-  if (traversed_ >= nodes_.size() || !nodes_[last_base].released || last_base < traversed_) {
+  const size_t last_base = LastBase();
+  if (traversed_ >= nodes_.size() || last_base < traversed_) {
     goal_set_.reset();
     return c;  // nothing released left to drive
   }
@@ -365,10 +376,7 @@ VehicleCommand Vda5050Vehicle::OnInstantActions(const std::string& payload,
                {{"actionId", st.id}, {"orderId", order_id_}});
       } else {
         c.cancel = true;
-        // The order ends here: nothing is left to traverse.
-        nodes_.resize(traversed_);
-        edges_.resize(traversed_ > 0 ? traversed_ - 1 : 0);
-        goal_set_.reset();
+        EndOrder();
         st.result = "order cancelled";
       }
     } else if (type == "startPause") {
@@ -397,15 +405,11 @@ void Vda5050Vehicle::Track(const navigation::SessionSnapshot& s) {
   const bool same_goal = s.goal && (s.goal->translation() - goal_set_->translation()).norm() < 1e-9;
   if (!same_goal) {
     // The goal was replaced or cancelled over HTTP: this order is over.
-    nodes_.resize(traversed_);
-    edges_.resize(traversed_ > 0 ? traversed_ - 1 : 0);
-    goal_set_.reset();
+    EndOrder();
     return;
   }
-  size_t last_base = traversed_;
-  for (size_t i = traversed_; i < nodes_.size(); ++i) {
-    if (nodes_[i].released) last_base = i;
-  }
+  // A goal is set only while released nodes remain: last_base >= traversed_.
+  const size_t last_base = LastBase();
   // Via point k of the session is node driven_from_ + k.
   traversed_ = std::max(traversed_, std::min(last_base, driven_from_ + s.via_reached));
   if (s.goal_status == navigation::GoalStatus::kReached) {

@@ -125,7 +125,13 @@ class Vda5050Vehicle {
                            std::vector<ActionState>* actions);
   void ParseOrder(const json& j, std::vector<Node>* nodes, std::vector<Edge>* edges,
                   std::vector<ActionState>* actions) const;
-  VehicleCommand Drive(const navigation::SessionSnapshot& s);
+  // The goal and subgoals for the released nodes not yet traversed (none
+  // if the base is done).
+  VehicleCommand Drive();
+  // Index of the base's last node (the last released one).
+  size_t LastBase() const;
+  // Ends the order where the robot is (cancelled, or replaced over HTTP).
+  void EndOrder();
   void Refuse(const std::string& type, const std::string& description,
               std::vector<std::pair<std::string, std::string>> references);
   bool Active() const;  // nodes or edges left to traverse
