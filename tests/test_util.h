@@ -8,11 +8,16 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <signal.h>
+
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 namespace doornav::testing {
 
@@ -33,6 +38,39 @@ inline CommandResult RunDoornav(const std::string& args) {
   const int status = pclose(p);
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+// Starts `argv` (argv[0] looked up in PATH) with stdout written to
+// `stdout_path` and stderr to `stderr_path` (appended when it is the same
+// file; the test's own stderr when empty).
+inline pid_t Spawn(const std::vector<std::string>& argv, const std::string& stdout_path,
+                   const std::string& stderr_path = "") {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::freopen(stdout_path.c_str(), "w", stdout);
+    if (!stderr_path.empty()) {
+      std::freopen(stderr_path.c_str(), stderr_path == stdout_path ? "a" : "w", stderr);
+    }
+    std::vector<char*> args;
+    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execvp(args[0], args.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+// Waits up to `timeout_s` for `pid` to exit; false (and the process killed)
+// if it did not, so a hang fails the test instead of stalling the suite.
+inline bool WaitExit(pid_t pid, int* status, double timeout_s) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < end) {
+    if (waitpid(pid, status, WNOHANG) == pid) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, status, 0);
+  return false;
 }
 
 inline std::string SourcePath(const std::string& relative) {

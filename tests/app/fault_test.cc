@@ -53,16 +53,10 @@ TEST_F(FaultTest, MapKilledAnywhereLeavesTheOldFilesOrTheNewOnesNeverATornOne) {
     const std::string dir = Path("run" + std::to_string(k));
     std::filesystem::create_directories(dir);
     for (const std::string& f : outputs) std::filesystem::copy_file(Path("old/" + f), dir + "/" + f);
-    const pid_t pid = fork();
-    if (pid == 0) {
-      std::freopen("/dev/null", "w", stdout);
-      std::freopen("/dev/null", "w", stderr);
-      const std::string out = dir + "/m", json = dir + "/r.json";
-      const std::string truth = SourcePath("maps/corridor-partial.scenario.json");
-      execl(DOORNAV_BINARY, DOORNAV_BINARY, "map", log.c_str(), "--out", out.c_str(), "--json", json.c_str(),
-            "--truth", truth.c_str(), nullptr);
-      _exit(127);
-    }
+    const pid_t pid = doornav::testing::Spawn({DOORNAV_BINARY, "map", log, "--out", dir + "/m", "--json",
+                                               dir + "/r.json", "--truth",
+                                               SourcePath("maps/corridor-partial.scenario.json")},
+                                              "/dev/null", "/dev/null");
     // Even kills: at times spread over the run. Odd kills: the moment a
     // temporary output file shows up, i.e. in the middle of the writes,
     // where a non-atomic writer would leave a torn file.

@@ -29,6 +29,8 @@ namespace doornav::server {
 namespace {
 
 using doornav::testing::SourcePath;
+using doornav::testing::Spawn;
+using doornav::testing::WaitExit;
 using Clock = std::chrono::steady_clock;
 
 // ---------------------------------------------------------------------------
@@ -319,33 +321,6 @@ bool PortOpen(int port) {
   return ok;
 }
 
-pid_t Spawn(const std::vector<std::string>& argv, const std::string& log) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::freopen(log.c_str(), "w", stdout);
-    std::freopen(log.c_str(), "a", stderr);
-    std::vector<char*> args;
-    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    execvp(args[0], args.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-// Waits up to `timeout_s` for `pid` to exit; false (and the process killed)
-// if it did not, so a hang fails the test instead of stalling the suite.
-bool WaitExit(pid_t pid, int* status, double timeout_s) {
-  const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
-  while (Clock::now() < end) {
-    if (waitpid(pid, status, WNOHANG) == pid) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  kill(pid, SIGKILL);
-  waitpid(pid, status, 0);
-  return false;
-}
-
 void Reap(pid_t pid, int sig) {
   if (pid <= 0) return;
   kill(pid, sig);
@@ -367,7 +342,8 @@ class Broker {
     std::filesystem::remove_all(dir_);
   }
   bool Start() {
-    pid_ = Spawn({"mosquitto", "-c", (dir_ / "mosquitto.conf").string()}, (dir_ / "mosquitto.log").string());
+    const std::string log = (dir_ / "mosquitto.log").string();
+    pid_ = Spawn({"mosquitto", "-c", (dir_ / "mosquitto.conf").string()}, log, log);
     for (int i = 0; i < 200; ++i) {
       if (PortOpen(port_)) return true;
       std::this_thread::sleep_for(std::chrono::milliseconds(25));
@@ -688,7 +664,7 @@ class MqttProcessTest : public doornav::testing::TempDirTest {
   pid_t Serve(const std::string& serial) {
     return Spawn({DOORNAV_BINARY, "serve", "--port", "0", "--mqtt", broker_.address(), "--serial", serial,
                   "--speed", "4", "--particles", "800", "--log-level", "warn"},
-                 Path("serve_" + serial + ".log"));
+                 Path("serve_" + serial + ".log"), Path("serve_" + serial + ".log"));
   }
   void TearDown() override {
     for (pid_t p : pids_) Reap(p, SIGKILL);

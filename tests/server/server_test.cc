@@ -399,12 +399,7 @@ TEST_F(ServerTest, AStopBeforeListeningIsNotLost) {
 
 TEST(ServeCommandTest, StartsPrintsItsAddressAndStopsCleanlyOnSigterm) {
   const std::string log = ::testing::TempDir() + "doornav_serve.log";
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::freopen(log.c_str(), "w", stdout);
-    execl(DOORNAV_BINARY, DOORNAV_BINARY, "serve", "--port", "0", "--log-level", "warn", nullptr);
-    _exit(127);
-  }
+  const pid_t pid = doornav::testing::Spawn({DOORNAV_BINARY, "serve", "--port", "0", "--log-level", "warn"}, log);
   int port = 0;
   for (int i = 0; i < 100 && port == 0; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -421,17 +416,7 @@ TEST(ServeCommandTest, StartsPrintsItsAddressAndStopsCleanlyOnSigterm) {
   EXPECT_EQ(r->status, 200);
   kill(pid, SIGTERM);
   int status = 0;
-  // Bounded: a hang fails the test instead of stalling the suite.
-  bool exited = false;
-  for (int i = 0; i < 1500 && !exited; ++i) {
-    exited = waitpid(pid, &status, WNOHANG) == pid;
-    if (!exited) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  if (!exited) {
-    kill(pid, SIGKILL);
-    waitpid(pid, &status, 0);
-  }
-  ASSERT_TRUE(exited) << "serve did not stop within 30 s of SIGTERM";
+  ASSERT_TRUE(doornav::testing::WaitExit(pid, &status, 30)) << "serve did not stop within 30 s of SIGTERM";
   EXPECT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 0);
 }
