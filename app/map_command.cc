@@ -96,13 +96,15 @@ int RunMap(const MapArgs& args) {
     o.resolution_m = tm.grid.resolution();
   }
   mapping::DoorMapper mapper(min_corner, max_corner, o);
-  for (size_t i = 0; i < log.size(); ++i) {
-    mapper.AddScan(pose_of(log[i]), log[i].scan);
-    if (isatty(2) && (i % 100 == 0 || i + 1 == log.size())) {
-      std::fprintf(stderr, "\rmapping: %zu / %zu scans", i + 1, log.size());
-      if (i + 1 == log.size()) std::fprintf(stderr, "\n");
-    }
-  }
+  const bool tty = isatty(2);
+  mapper.MapAll(
+      log.size(), [&](size_t i) { return pose_of(log[i]); },
+      [&](size_t i) -> const LaserScan& { return log[i].scan; },
+      [&](size_t done, size_t total) {
+        if (!tty) return;
+        std::fprintf(stderr, "\rmapping: %zu / %zu scans", done, total);
+        if (done == total) std::fprintf(stderr, "\n");
+      });
   DoorMap dm = mapper.Finish();
   const std::filesystem::path out(args.out);
   if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());

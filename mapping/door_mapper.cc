@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numeric>
 
+#include <Eigen/LU>
+
 #include "core/geometry.h"
 
 namespace doornav::mapping {
@@ -117,49 +119,98 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
     sum_y_[i] += static_cast<float>(e.y());
     if (hits_[i] < 65535) ++hits_[i];
   }
-  // Cells that fell low: transient if their neighbourhood is low too;
+  // Cells that fell low: transient if their neighbourhood is low too (and a
+  // low neighbour may now have a low neighbourhood: it is checked again);
   // seen-occupied ones add their mean point to the second dynamic set.
-  for (int i : went_low) {
-    if (Prob(grid_.log_odds(i)) >= options_.low_probability) continue;
-    const int cx = i % grid_.width(), cy = i / grid_.width();
-    bool low = true;
-    for (int dy = -1; dy <= 1 && low; ++dy) {
-      for (int dx = -1; dx <= 1 && low; ++dx) {
-        const CellIndex n{cx + dx, cy + dy};
-        if (grid_.InBounds(n) && Prob(grid_.log_odds(n)) >= options_.low_probability) low = false;
+  const double low_p = options_.low_probability;
+  auto is_low = [&](const CellIndex& c) { return Prob(grid_.log_odds(c)) < low_p; };
+  auto mark_if_transient = [&](const CellIndex& c) {
+    const int k = grid_.Index(c);
+    if ((flags_[k] & kTransient) || !is_low(c)) return;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const CellIndex n{c.x + dx, c.y + dy};
+        if (grid_.InBounds(n) && !is_low(n)) return;
       }
     }
-    if (low) flags_[i] |= kTransient;
+    flags_[k] |= kTransient;
+  };
+  for (int i : went_low) {
+    if (Prob(grid_.log_odds(i)) >= low_p) continue;
+    const CellIndex c{i % grid_.width(), i / grid_.width()};
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const CellIndex n{c.x + dx, c.y + dy};
+        if (grid_.InBounds(n)) mark_if_transient(n);
+      }
+    }
     if ((flags_[i] & kSeenOccupied) && !(flags_[i] & kReported) && hits_[i] > 0) {
       flags_[i] |= kReported;
       freed_.emplace_back(Vec2(sum_x_[i] / hits_[i], sum_y_[i] / hits_[i]), scan_index);
       ++stats_.freed_points;
     }
   }
-  FindLines(dynamic, scan_index);
-  if (options_.use_scan_segments) {
+  FindLines(dynamic, scan_index, origin);
+  if (options_.use_scan_segments && !second_pass_) {
     std::vector<ScanSegment> segs;
     extractor_.Extract(scan, &segs);
     for (const ScanSegment& sg : segs) {
       const double len = sg.length();
       if (len < options_.leaf_min_m || len > options_.leaf_max_m) continue;
-      scan_segments_.push_back({map_T_laser * sg.a, map_T_laser * sg.b, scan_index});
+      scan_segments_.push_back(Observed(map_T_laser * sg.a, map_T_laser * sg.b, scan_index, origin));
     }
   }
-  // The freed set: points of the last freed_window_scans scans.
+  // The freed set: points of the last freed_window_scans scans, lined once
+  // it has stopped growing (a leaf's cells turn free over several scans).
   freed_.erase(std::remove_if(freed_.begin(), freed_.end(),
                               [&](const auto& f) { return scan_index - f.second > options_.freed_window_scans; }),
                freed_.end());
-  if (!freed_.empty()) {
+  if (!freed_.empty() && scan_index - freed_.back().second >= options_.freed_settle_scans) {
     std::vector<Vec2> pts;
     for (const auto& f : freed_) pts.push_back(f.first);
-    const size_t before = candidates_.size();
-    FindLines(pts, scan_index);
-    if (candidates_.size() > before) freed_.clear();  // used: do not find it again
+    FindLines(pts, scan_index, origin);
+    freed_.clear();  // used: do not find it again
   }
 }
 
-void DoorMapper::FindLines(const std::vector<Vec2>& points, int scan) {
+void DoorMapper::StartSecondPass() {
+  for (uint8_t& f : flags_) f &= kTransient;
+  std::fill(sum_x_.begin(), sum_x_.end(), 0.0f);
+  std::fill(sum_y_.begin(), sum_y_.end(), 0.0f);
+  std::fill(hits_.begin(), hits_.end(), 0);
+  for (int i = 0; i < grid_.width() * grid_.height(); ++i) grid_.set_log_odds(i, 0.0f);
+  candidates_.clear();
+  freed_.clear();
+  stats_ = {};
+  rng_.seed(options_.seed);
+  second_pass_ = true;
+}
+
+void DoorMapper::MapAll(size_t n, const std::function<Pose2(size_t)>& pose,
+                        const std::function<const LaserScan&(size_t)>& scan,
+                        const std::function<void(size_t, size_t)>& progress) {
+  const int passes = options_.two_pass ? 2 : 1;
+  for (int pass = 0; pass < passes; ++pass) {
+    if (pass == 1) StartSecondPass();
+    for (size_t i = 0; i < n; ++i) {
+      AddScan(pose(i), scan(i));
+      const size_t done = pass * n + i + 1;
+      if (progress && (done % 100 == 0 || done == passes * n)) progress(done, passes * n);
+    }
+  }
+}
+
+LeafCandidate DoorMapper::Observed(const Vec2& a, const Vec2& b, int scan, const Vec2& origin) const {
+  // The face seen is on the sensor's side of the board: its middle line lies
+  // half a thickness further away.
+  const Vec2 d = (b - a).normalized();
+  Vec2 n(-d.y(), d.x());
+  if (n.dot(0.5 * (a + b) - origin) < 0) n = -n;
+  const Vec2 shift = 0.5 * options_.leaf_thickness_m * n;
+  return {a + shift, b + shift, scan};
+}
+
+void DoorMapper::FindLines(const std::vector<Vec2>& points, int scan, const Vec2& origin) {
   const int n = static_cast<int>(points.size());
   if (n < options_.min_cluster_points) return;
   // Eq. (1): single-linkage clusters of points closer than eps.
@@ -210,7 +261,7 @@ void DoorMapper::FindLines(const std::vector<Vec2>& points, int scan) {
     Vec2 centre = Vec2::Zero();
     for (int i : c) centre += points[i];
     centre /= static_cast<double>(c.size());
-    candidates_.push_back({centre - 0.5 * longest * u, centre + 0.5 * longest * u, scan});
+    candidates_.push_back(Observed(centre - 0.5 * longest * u, centre + 0.5 * longest * u, scan, origin));
     ++stats_.leaf_candidates;
   }
 }
@@ -240,94 +291,239 @@ double DoorMapper::ClosedScore(const Vec2& hinge, double heading, double length)
   return score;
 }
 
-std::vector<Door> DoorMapper::ExtractDoors() const {
-  // Hinges: end points of two candidates that meet, the candidates at
-  // distinguishable angles (Fig. 2c).
-  struct Hinge {
-    Vec2 p;
-    std::vector<double> headings;
-    std::vector<double> lengths;
-  };
-  std::vector<Hinge> hinges;
-  const size_t n = candidates_.size();
-  const double m = options_.hinge_match_m;
-  // Pairs: two dynamic candidates, or (when enabled) a dynamic candidate and
-  // a scan segment. Every door has at least one dynamic candidate: walls,
-  // which never move, never become doors.
-  std::vector<LeafCandidate> others = candidates_;
-  if (options_.use_scan_segments) others.insert(others.end(), scan_segments_.begin(), scan_segments_.end());
-  for (size_t i = 0; i < n; ++i) {
-    for (size_t j = i + 1; j < others.size(); ++j) {
-      const LeafCandidate& ci = candidates_[i];
-      const LeafCandidate& cj = others[j];
-      for (const Vec2* ei : {&ci.a, &ci.b}) {
-        for (const Vec2* ej : {&cj.a, &cj.b}) {
-          if ((*ei - *ej).norm() > m) continue;
-          const Vec2 hi = ei == &ci.a ? ci.b : ci.a;
-          const Vec2 hj = ej == &cj.a ? cj.b : cj.a;
-          if (j >= n && IsWallPiece(*ej, hj)) continue;
-          const double ai = std::atan2(hi.y() - ei->y(), hi.x() - ei->x());
-          const double aj = std::atan2(hj.y() - ej->y(), hj.x() - ej->x());
-          const double diff = std::abs(AngleDiff(ai, aj));
-          if (diff < options_.min_angle_diff_rad || diff > options_.max_rotation_rad) continue;
-          const Vec2 h = 0.5 * (*ei + *ej);
-          bool merged = false;
-          for (Hinge& k : hinges) {
-            if ((k.p - h).norm() < m) {
-              merged = true;
-              break;
-            }
-          }
-          if (!merged) hinges.push_back({h, {}, {}});
-        }
+bool DoorMapper::LiesOnWall(const LeafCandidate& c) const {
+  int on = 0, samples = 0;
+  for (double t = 0.2; t <= 0.8 + 1e-9; t += 0.05, ++samples) {
+    const CellIndex ci = grid_.WorldToCell(c.a + t * (c.b - c.a));
+    bool occupied = false;
+    for (int dy = -1; dy <= 1 && !occupied; ++dy) {
+      for (int dx = -1; dx <= 1 && !occupied; ++dx) {
+        const CellIndex n{ci.x + dx, ci.y + dy};
+        occupied = grid_.InBounds(n) && grid_.State(n) == CellState::kOccupied;
       }
+    }
+    on += occupied;
+  }
+  return on > options_.max_candidate_on_wall * samples;
+}
+
+namespace {
+
+double Cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+// An observation of a leaf at a hinge: the heading from the hinge to its far end.
+struct AtHinge {
+  double heading;
+  double far_m;
+  int scan;
+  bool dynamic;
+  int observation;
+};
+
+// Observations at one hinge whose headings lie close together: one angle.
+struct Mode {
+  std::vector<const AtHinge*> members;
+  std::vector<int> scans;  // sorted, unique
+  double heading = 0.0;
+  int dynamic = 0;
+};
+
+size_t SharedScans(const Mode& a, const Mode& b) {
+  size_t shared = 0;
+  for (size_t i = 0, j = 0; i < a.scans.size() && j < b.scans.size();) {
+    if (a.scans[i] < b.scans[j]) {
+      ++i;
+    } else if (b.scans[j] < a.scans[i]) {
+      ++j;
+    } else {
+      ++shared, ++i, ++j;
     }
   }
-  std::vector<Door> doors;
-  for (Hinge& h : hinges) {
-    // Every candidate with an end at this hinge: its angle and length (scan
-    // segments too, when enabled: they may add the angle no dynamic set saw).
+  return shared;
+}
+
+}  // namespace
+
+std::vector<Door> DoorMapper::ExtractDoors() const {
+  // Leaf observations: the dynamic candidates that do not lie on walls,
+  // then (when enabled) the scans' leaf-length polygon edges.
+  std::vector<LeafCandidate> obs;
+  for (const LeafCandidate& c : candidates_) {
+    if (!LiesOnWall(c)) obs.push_back(c);
+  }
+  const size_t n_dynamic = obs.size();
+  if (options_.use_scan_segments) obs.insert(obs.end(), scan_segments_.begin(), scan_segments_.end());
+  const double search = options_.hinge_search_m;
+  // Whether p lies on o's line at (or just beyond) one of its ends; *far is
+  // the other end. The hinge may be up to 10 cm inside the segment (a leaf's
+  // hinge end merges with its frame in the polygon).
+  auto at_end = [&](const LeafCandidate& o, const Vec2& p, Vec2* far) {
+    const Vec2 d = o.b - o.a;
+    const double len = d.norm();
+    const Vec2 u = d / len;
+    const Vec2 v = p - o.a;
+    if (std::abs(Cross(u, v)) > options_.line_tolerance_m) return false;
+    const double t = v.dot(u);
+    constexpr double kInside = 0.1;
+    if (t >= -search && t <= kInside) {
+      *far = o.b;
+      return true;
+    }
+    if (t >= len - kInside && t <= len + search) {
+      *far = o.a;
+      return true;
+    }
+    return false;
+  };
+  auto is_leaf = [&](size_t k, const Vec2& hinge, const Vec2& far) {
+    return k < n_dynamic || !IsWallPiece(hinge, far);
+  };
+  // Hinge hypotheses: intersections of a dynamic candidate's line with
+  // another observation's line at a distinguishable angle, near an end of
+  // each. Every door has a dynamic candidate: walls never move.
+  const double min_sin = std::sin(options_.min_angle_diff_rad);
+  struct Cluster {
     Vec2 sum = Vec2::Zero();
     int count = 0;
-    std::vector<LeafCandidate> all = candidates_;
-    if (options_.use_scan_segments) all.insert(all.end(), scan_segments_.begin(), scan_segments_.end());
-    for (size_t ci = 0; ci < all.size(); ++ci) {
-      const LeafCandidate& c = all[ci];
-      const bool from_scan = ci >= candidates_.size();
-      for (const Vec2* e : {&c.a, &c.b}) {
-        if ((*e - h.p).norm() > m) continue;
-        const Vec2 other = e == &c.a ? c.b : c.a;
-        if (from_scan && IsWallPiece(*e, other)) continue;
-        h.headings.push_back(std::atan2(other.y() - e->y(), other.x() - e->x()));
-        h.lengths.push_back((other - *e).norm());
-        sum += *e;
-        ++count;
+    Vec2 centre() const { return sum / count; }
+  };
+  std::vector<Cluster> clusters;
+  for (size_t i = 0; i < n_dynamic; ++i) {
+    const LeafCandidate& ci = obs[i];
+    const Vec2 ui = (ci.b - ci.a).normalized();
+    const Vec2 mi = 0.5 * (ci.a + ci.b);
+    const double li = (ci.b - ci.a).norm();
+    for (size_t j = 0; j < obs.size(); ++j) {
+      if (j == i) continue;
+      const LeafCandidate& cj = obs[j];
+      const double lj = (cj.b - cj.a).norm();
+      if ((0.5 * (cj.a + cj.b) - mi).norm() > 0.5 * (li + lj) + 2 * search) continue;
+      const Vec2 uj = (cj.b - cj.a) / lj;
+      const double denom = Cross(ui, uj);
+      if (std::abs(denom) < min_sin) continue;
+      const Vec2 p = ci.a + ui * (Cross(cj.a - ci.a, uj) / denom);
+      Vec2 fi, fj;
+      if (!at_end(ci, p, &fi) || !at_end(cj, p, &fj) || !is_leaf(j, p, fj)) continue;
+      const double diff = std::abs(AngleDiff(std::atan2(fi.y() - p.y(), fi.x() - p.x()),
+                                             std::atan2(fj.y() - p.y(), fj.x() - p.x())));
+      if (diff < options_.min_angle_diff_rad || diff > options_.max_rotation_rad) continue;
+      bool merged = false;
+      for (Cluster& k : clusters) {
+        if ((k.centre() - p).norm() < options_.hinge_match_m) {
+          k.sum += p;
+          ++k.count;
+          merged = true;
+          break;
+        }
       }
+      if (!merged) clusters.push_back({p, 1});
     }
-    if (count < 2) continue;
-    const Vec2 hinge = sum / count;
-    // The observed range: unwrap the headings around their circular mean.
-    double cs = 0, sn = 0;
-    for (double a : h.headings) {
-      cs += std::cos(a);
-      sn += std::sin(a);
+  }
+  std::sort(clusters.begin(), clusters.end(), [](const Cluster& a, const Cluster& b) { return a.count > b.count; });
+  std::vector<Door> doors;
+  for (const Cluster& cluster : clusters) {
+    const Vec2 h0 = cluster.centre();
+    bool taken = false;
+    for (const Door& d : doors) taken = taken || (d.hinge - h0).norm() < options_.hinge_match_m;
+    if (taken) continue;
+    // Every observation at this hinge, grouped into angles.
+    std::vector<AtHinge> at;
+    for (size_t k = 0; k < obs.size(); ++k) {
+      Vec2 far;
+      if (!at_end(obs[k], h0, &far) || !is_leaf(k, h0, far)) continue;
+      at.push_back({std::atan2(far.y() - h0.y(), far.x() - h0.x()), (far - h0).norm(), obs[k].scan, k < n_dynamic,
+                    static_cast<int>(k)});
     }
-    const double mean = std::atan2(sn, cs);
-    double lo = 1e9, hi = -1e9;
-    for (double a : h.headings) {
-      const double d = AngleDiff(a, mean);
-      lo = std::min(lo, d);
-      hi = std::max(hi, d);
+    if (at.size() < 2) continue;
+    std::sort(at.begin(), at.end(), [](const AtHinge& a, const AtHinge& b) { return a.heading < b.heading; });
+    std::vector<Mode> modes;
+    for (size_t k = 0; k < at.size(); ++k) {
+      if (k == 0 || at[k].heading - at[k - 1].heading > options_.mode_tolerance_rad) modes.emplace_back();
+      modes.back().members.push_back(&at[k]);
+    }
+    if (modes.size() > 1 && at.front().heading + 2 * M_PI - at.back().heading <= options_.mode_tolerance_rad) {
+      modes.front().members.insert(modes.front().members.end(), modes.back().members.begin(),
+                                   modes.back().members.end());
+      modes.pop_back();
+    }
+    for (Mode& m : modes) {
+      double cs = 0, sn = 0;
+      for (const AtHinge* a : m.members) {
+        cs += std::cos(a->heading);
+        sn += std::sin(a->heading);
+        m.dynamic += a->dynamic;
+        m.scans.push_back(a->scan);
+      }
+      m.heading = std::atan2(sn, cs);
+      std::sort(m.scans.begin(), m.scans.end());
+      m.scans.erase(std::unique(m.scans.begin(), m.scans.end()), m.scans.end());
+    }
+    modes.erase(std::remove_if(modes.begin(), modes.end(),
+                               [&](const Mode& m) {
+                                 return m.dynamic == 0 &&
+                                        static_cast<int>(m.members.size()) < options_.min_mode_observations;
+                               }),
+                modes.end());
+    if (modes.empty()) continue;
+    // Dynamic angles first, then the most often seen. An angle joins when it
+    // is never seen together with one already taken and the range stays
+    // within the rotation bound.
+    std::sort(modes.begin(), modes.end(), [](const Mode& a, const Mode& b) {
+      if ((a.dynamic > 0) != (b.dynamic > 0)) return a.dynamic > 0;
+      return a.members.size() > b.members.size();
+    });
+    if (modes.front().dynamic == 0) continue;
+    const double ref = modes.front().heading;
+    std::vector<const Mode*> taken_modes;
+    double lo = 0.0, hi = 0.0;  // relative to ref
+    for (const Mode& m : modes) {
+      bool exclusive = true;
+      for (const Mode* t : taken_modes) {
+        const double rarer = static_cast<double>(std::min(m.scans.size(), t->scans.size()));
+        exclusive = exclusive && SharedScans(m, *t) <= options_.max_shared_scans * rarer;
+      }
+      const double rel = AngleDiff(m.heading, ref);
+      if (!exclusive || std::max(hi, rel) - std::min(lo, rel) > options_.max_rotation_rad) continue;
+      lo = std::min(lo, rel);
+      hi = std::max(hi, rel);
+      taken_modes.push_back(&m);
     }
     const double span = hi - lo;
-    if (span < options_.min_angle_diff_rad || span > options_.max_rotation_rad) continue;
-    std::vector<double> lengths = h.lengths;
-    std::sort(lengths.begin(), lengths.end());
-    // The leaf: the longest views are the least occluded; take the upper
-    // quartile of the lengths.
-    const double length = lengths[std::min(lengths.size() - 1, lengths.size() * 3 / 4)];
+    if (span < options_.min_angle_diff_rad) continue;
+    // The hinge: the point nearest to every taken observation's line (each
+    // angle weighs the same), in least squares.
+    Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
+    for (const Mode* m : taken_modes) {
+      const double w = 1.0 / m->members.size();
+      for (const AtHinge* a : m->members) {
+        const LeafCandidate& o = obs[a->observation];
+        const Vec2 u = (o.b - o.a).normalized();
+        const Eigen::Vector2d nrm(-u.y(), u.x());
+        A += w * nrm * nrm.transpose();
+        rhs += w * nrm * nrm.dot(o.a);
+      }
+    }
+    Vec2 hinge = h0;
+    if (std::abs(A.determinant()) > 1e-9) {
+      const Vec2 fit = A.inverse() * rhs;
+      if ((fit - h0).norm() < options_.hinge_match_m) hinge = fit;
+    }
+    // The leaf: per angle, the upper quartile of the far ends' distances
+    // (the longest views are the least occluded); the longest angle wins.
+    double length = 0.0;
+    for (const Mode* m : taken_modes) {
+      std::vector<double> far;
+      for (const AtHinge* a : m->members) {
+        const LeafCandidate& o = obs[a->observation];
+        far.push_back(std::max((o.a - hinge).norm(), (o.b - hinge).norm()));
+      }
+      std::sort(far.begin(), far.end());
+      length = std::max(length, far[std::min(far.size() - 1, far.size() * 3 / 4)]);
+    }
+    length = std::clamp(length, options_.leaf_min_m, options_.leaf_max_m);
     // Which extreme is closed: the one that lines up with the wall.
-    const double h_lo = NormalizeAngle(mean + lo), h_hi = NormalizeAngle(mean + hi);
+    const double h_lo = NormalizeAngle(ref + lo), h_hi = NormalizeAngle(ref + hi);
     Door d;
     d.hinge = hinge;
     d.length_m = length;

@@ -1,6 +1,7 @@
 #ifndef DOORNAV_MAPPING_DOOR_MAPPER_H_
 #define DOORNAV_MAPPING_DOOR_MAPPER_H_
 
+#include <functional>
 #include <random>
 #include <string>
 #include <vector>
@@ -38,27 +39,62 @@ struct MapperOptions {
   // Potential door leaves: mean segments with length in [lambda_min, lambda_max].
   double leaf_min_m = 0.5;
   double leaf_max_m = 1.2;
-  // Door extraction: end points this close share a hinge; leaves at least
-  // this far apart in angle are distinguishable; at most ~170 deg of rotation
-  // (the paper: 180 deg; a leaf and the wall it closes against meet at a
-  // hinge at 180 deg, so the bound is kept a little below).
+  // Door extraction (Fig. 2c): line objects that rotate about a common
+  // hinge. Hinge hypotheses are where the lines of two leaf observations at
+  // distinguishable angles intersect, within hinge_search_m of an end of
+  // each (an end, not the line's middle: the hinge-side end of a recessed
+  // leaf hides behind its frame, so the ends themselves rarely meet);
+  // hypotheses closer than hinge_match_m are one hinge.
+  double hinge_search_m = 0.3;
   double hinge_match_m = 0.15;
+  // An observation belongs to a hinge when its line passes this close to it.
+  double line_tolerance_m = 0.08;
+  // Leaves at least this far apart in angle are distinguishable; at most
+  // ~170 deg of rotation (the paper: 180 deg; a leaf and the wall it closes
+  // against meet at a hinge at 180 deg, so the bound is kept a little below).
   double min_angle_diff_rad = 0.35;
   double max_rotation_rad = 2.97;
-  // Seen-occupied cells that turned free are collected over this many scans.
+  // Observations at one hinge whose headings lie this close form one angle
+  // (one "mode"); a mode of scan segments needs this many of them.
+  double mode_tolerance_rad = 0.1;
+  int min_mode_observations = 3;
+  // A door is at one angle at a time: two angles of a door are never seen in
+  // one scan. Angles seen together in more than this fraction of the scans
+  // of the rarer one are two pieces of static structure (a corner).
+  double max_shared_scans = 0.1;
+  // Seen-occupied cells that turned free are collected over this many scans,
+  // and lined once none has been added for freed_settle_scans (the whole
+  // leaf, not its first 0.5 m).
   int freed_window_scans = 30;
+  int freed_settle_scans = 5;
   // Beyond the paper: leaf-length segments of the scans' own polygons (static
-  // measurements too) may supply a door's second angle, when they end at a
-  // hinge that a dynamic candidate found. A door that opens into a room the
-  // robot had never seen is otherwise found only when it moves again.
+  // measurements too) are leaf observations: a door that opens into a room
+  // the robot had never seen gives no dynamic points at its new angle. Every
+  // door still needs a dynamic candidate at one of its angles.
   bool use_scan_segments = true;
+  // Boards' thickness: an observed face is moved by half of it away from the
+  // sensor, so that leaf lines run through the middle of the leaf, where its
+  // hinge axis is.
+  double leaf_thickness_m = 0.04;
+  // A dynamic candidate lying on cells that are occupied in the grid (every
+  // one of its samples within a cell of an occupied cell, over more than
+  // this fraction of its middle) is a wall seen with registration error, not
+  // a leaf: a leaf that moved leaves free cells behind.
+  double max_candidate_on_wall = 0.5;
+  // Beyond the paper, for whole logs (MapAll): a first pass learns which
+  // cells are ever transient; a second pass over the same log treats them as
+  // transient from its first scan, so a person or a door seen in a cell
+  // before that cell was first seen free is dynamic too (no trace, and a
+  // door's first angle gives dynamic points rather than static ones).
+  bool two_pass = true;
   // Registration error to mimic: Gaussian noise added to every pose.
   double pose_noise_xy_m = 0.0;
   double pose_noise_theta_rad = 0.0;
   uint64_t seed = 1;
 };
 
-// A line object from one scan: a potential door leaf.
+// A line object from one scan: a potential door leaf (a dynamic candidate) or
+// a leaf-length edge of the scan's polygon.
 struct LeafCandidate {
   Vec2 a, b;
   int scan = 0;
@@ -85,6 +121,17 @@ class DoorMapper {
   // Integrates one scan taken from map_T_laser.
   void AddScan(const Pose2& map_T_laser, const LaserScan& scan);
 
+  // Integrates a whole log: scan(i) taken from pose(i), i < n; two passes
+  // when options.two_pass. progress(done, total) is called every 100 scans.
+  void MapAll(size_t n, const std::function<Pose2(size_t)>& pose,
+              const std::function<const LaserScan&(size_t)>& scan,
+              const std::function<void(size_t, size_t)>& progress = {});
+
+  // Starts the second pass over the same scans (MapAll calls it): the grid,
+  // candidates and statistics restart, the transient cells and the scans'
+  // polygon edges are kept, the pose noise repeats.
+  void StartSecondPass();
+
   // Doors found so far (extraction runs on the candidates collected).
   std::vector<Door> ExtractDoors() const;
 
@@ -93,14 +140,17 @@ class DoorMapper {
 
   const OccupancyGrid& grid() const { return grid_; }
   const std::vector<LeafCandidate>& candidates() const { return candidates_; }
+  const std::vector<LeafCandidate>& scan_segments() const { return scan_segments_; }
   const MapperStats& stats() const { return stats_; }
   const MapperOptions& options() const { return options_; }
 
  private:
   void UpdateCell(int index, float delta, std::vector<int>* went_low);
-  void FindLines(const std::vector<Vec2>& points, int scan);
+  void FindLines(const std::vector<Vec2>& points, int scan, const Vec2& origin);
+  LeafCandidate Observed(const Vec2& a, const Vec2& b, int scan, const Vec2& origin) const;
   double ClosedScore(const Vec2& hinge, double heading, double length) const;
   bool IsWallPiece(const Vec2& hinge_end, const Vec2& far_end) const;
+  bool LiesOnWall(const LeafCandidate& c) const;
 
   MapperOptions options_;
   LineExtractor extractor_;
@@ -111,6 +161,7 @@ class DoorMapper {
   std::vector<LeafCandidate> candidates_;
   std::vector<LeafCandidate> scan_segments_;  // leaf-length polygon edges of every scan
   std::vector<std::pair<Vec2, int>> freed_;  // point, scan
+  bool second_pass_ = false;
   std::mt19937_64 rng_;
   MapperStats stats_;
 };
