@@ -11,7 +11,7 @@
 namespace doornav::mapping {
 namespace {
 
-constexpr uint8_t kTransient = 1, kSeenOccupied = 2, kReported = 4;
+constexpr uint8_t kTransient = 1, kSeenOccupied = 2, kReported = 4, kCrossed = 8;
 
 // Visits the cells a segment passes through, from `a`'s cell to `b`'s cell
 // (Amanatides & Woo 1987); `last` says whether b's own cell is visited.
@@ -66,6 +66,7 @@ void DoorMapper::UpdateCell(int i, float delta, std::vector<int>* went_low) {
   const float after = std::clamp(before + delta, static_cast<float>(-options_.clamp_log_odds),
                                  static_cast<float>(options_.clamp_log_odds));
   grid_.set_log_odds(i, after);
+  if (delta < 0) flags_[i] |= kCrossed;
   const double p = Prob(after);
   if (p > options_.high_probability) {
     flags_[i] |= kSeenOccupied;
@@ -90,19 +91,20 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
   const float hit = static_cast<float>(options_.hit_log_odds);
   const float miss = static_cast<float>(options_.miss_log_odds);
   for (int b = 0; b < scan.size(); ++b) {
-    if (scan.IsMaxRange(b)) {
+    const bool too_far = scan.IsValid(b) && scan.ranges_m[b] > options_.max_mark_range_m;
+    if (scan.IsMaxRange(b) || too_far) {
       const double a = map_T_laser.theta + scan.BeamAngle(b);
-      const Vec2 end = origin + std::min(options_.max_range_clear_m, scan.range_max_m) *
-                                    Vec2(std::cos(a), std::sin(a));
+      const double reach = too_far ? options_.max_mark_range_m : std::min(options_.max_range_clear_m, scan.range_max_m);
+      const Vec2 end = origin + reach * Vec2(std::cos(a), std::sin(a));
       Traverse(grid_, origin, end, true, [&](int i) { UpdateCell(i, miss, &went_low); });
       continue;
     }
     if (!scan.IsValid(b)) continue;
     const Vec2 e = scan.Endpoint(b, map_T_laser);
-    // A return marks the cell just beyond the surface it came from (half a
-    // cell along the beam): an endpoint on a wall face belongs to the wall.
+    // A return marks the cell just beyond the surface it came from: an
+    // endpoint on a wall face belongs to the wall.
     const Vec2 along = (e - origin).normalized();
-    const CellIndex c = grid_.WorldToCell(e + 0.5 * grid_.resolution() * along);
+    const CellIndex c = grid_.WorldToCell(e + options_.mark_depth_m * along);
     // The free space the beam crossed is cleared either way.
     Traverse(grid_, origin, e, false, [&](int i) { UpdateCell(i, miss, &went_low); });
     if (!grid_.InBounds(c)) continue;
@@ -174,7 +176,7 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
 }
 
 void DoorMapper::StartSecondPass() {
-  for (uint8_t& f : flags_) f &= kTransient;
+  for (uint8_t& f : flags_) f &= kTransient;  // (crossing is learnt again)
   std::fill(sum_x_.begin(), sum_x_.end(), 0.0f);
   std::fill(sum_y_.begin(), sum_y_.end(), 0.0f);
   std::fill(hits_.begin(), hits_.end(), 0);
@@ -293,11 +295,12 @@ double DoorMapper::ClosedScore(const Vec2& hinge, double heading, double length)
 
 bool DoorMapper::LiesOnWall(const LeafCandidate& c) const {
   int on = 0, samples = 0;
+  const int r = options_.wall_search_cells;
   for (double t = 0.2; t <= 0.8 + 1e-9; t += 0.05, ++samples) {
     const CellIndex ci = grid_.WorldToCell(c.a + t * (c.b - c.a));
     bool occupied = false;
-    for (int dy = -1; dy <= 1 && !occupied; ++dy) {
-      for (int dx = -1; dx <= 1 && !occupied; ++dx) {
+    for (int dy = -r; dy <= r && !occupied; ++dy) {
+      for (int dx = -r; dx <= r && !occupied; ++dx) {
         const CellIndex n{ci.x + dx, ci.y + dy};
         occupied = grid_.InBounds(n) && grid_.State(n) == CellState::kOccupied;
       }
@@ -421,16 +424,19 @@ std::vector<Door> DoorMapper::ExtractDoors() const {
   }
   std::sort(clusters.begin(), clusters.end(), [](const Cluster& a, const Cluster& b) { return a.count > b.count; });
   std::vector<Door> doors;
+  // Each observation explains one door at most: a door takes the
+  // observations of its angles, and later (weaker) hinges do not see them.
+  std::vector<bool> explained(obs.size(), false);
   for (const Cluster& cluster : clusters) {
     const Vec2 h0 = cluster.centre();
     bool taken = false;
-    for (const Door& d : doors) taken = taken || (d.hinge - h0).norm() < options_.hinge_match_m;
+    for (const Door& d : doors) taken = taken || (d.hinge - h0).norm() < options_.min_door_separation_m;
     if (taken) continue;
     // Every observation at this hinge, grouped into angles.
     std::vector<AtHinge> at;
     for (size_t k = 0; k < obs.size(); ++k) {
       Vec2 far;
-      if (!at_end(obs[k], h0, &far) || !is_leaf(k, h0, far)) continue;
+      if (explained[k] || !at_end(obs[k], h0, &far) || !is_leaf(k, h0, far)) continue;
       at.push_back({std::atan2(far.y() - h0.y(), far.x() - h0.x()), (far - h0).norm(), obs[k].scan, k < n_dynamic,
                     static_cast<int>(k)});
     }
@@ -465,14 +471,18 @@ std::vector<Door> DoorMapper::ExtractDoors() const {
                                }),
                 modes.end());
     if (modes.empty()) continue;
-    // Dynamic angles first, then the most often seen. An angle joins when it
-    // is never seen together with one already taken and the range stays
-    // within the rotation bound.
-    std::sort(modes.begin(), modes.end(), [](const Mode& a, const Mode& b) {
-      if ((a.dynamic > 0) != (b.dynamic > 0)) return a.dynamic > 0;
-      return a.members.size() > b.members.size();
+    // The angle with the most dynamic observations first (a door moved
+    // there), then the most often seen. An angle joins when it is never seen
+    // together with one already taken and the range stays within the
+    // rotation bound.
+    std::sort(modes.begin(), modes.end(),
+              [](const Mode& a, const Mode& b) { return a.members.size() > b.members.size(); });
+    std::stable_partition(modes.begin(), modes.end(), [&](const Mode& m) {
+      return m.dynamic == std::max_element(modes.begin(), modes.end(), [](const Mode& a, const Mode& b) {
+                            return a.dynamic < b.dynamic;
+                          })->dynamic;
     });
-    if (modes.front().dynamic == 0) continue;
+    if (modes.front().dynamic < options_.min_dynamic_observations) continue;
     const double ref = modes.front().heading;
     std::vector<const Mode*> taken_modes;
     double lo = 0.0, hi = 0.0;  // relative to ref
@@ -524,6 +534,9 @@ std::vector<Door> DoorMapper::ExtractDoors() const {
     length = std::clamp(length, options_.leaf_min_m, options_.leaf_max_m);
     // Which extreme is closed: the one that lines up with the wall.
     const double h_lo = NormalizeAngle(ref + lo), h_hi = NormalizeAngle(ref + hi);
+    bool near_other = false;
+    for (const Door& other : doors) near_other = near_other || (other.hinge - hinge).norm() < options_.min_door_separation_m;
+    if (near_other) continue;
     Door d;
     d.hinge = hinge;
     d.length_m = length;
@@ -537,6 +550,9 @@ std::vector<Door> DoorMapper::ExtractDoors() const {
       d.opening_max_rad = 0.0;
     }
     doors.push_back(d);
+    for (const Mode* m : taken_modes) {
+      for (const AtHinge* a : m->members) explained[a->observation] = true;
+    }
   }
   // Ids in order along x, then y.
   std::sort(doors.begin(), doors.end(), [](const Door& a, const Door& b) {
@@ -550,6 +566,22 @@ DoorMap DoorMapper::Finish() const {
   DoorMap dm;
   dm.doors = ExtractDoors();
   dm.grid = grid_;
+  // Behind a surface: cells no beam ever crossed that hold a few stray hits
+  // beside a neighbour with many (the tail of the registration error pushes
+  // end points through thin walls) are not known to be occupied.
+  if (options_.stray_hit_ratio > 0) {
+    for (int y = 1; y + 1 < grid_.height(); ++y) {
+      for (int x = 1; x + 1 < grid_.width(); ++x) {
+        const int i = y * grid_.width() + x;
+        if ((flags_[i] & kCrossed) || grid_.State(i) != CellState::kOccupied) continue;
+        int most = 0;
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) most = std::max<int>(most, hits_[i + dy * grid_.width() + dx]);
+        }
+        if (hits_[i] < options_.stray_hit_ratio * most) dm.grid.set_log_odds(i, 0.0f);
+      }
+    }
+  }
   // Cut the leaves out: cells in each door's swept sector (the leaf at any
   // angle of its range, a board's width around it) become free, except
   // within a cell and a half of the hinge.

@@ -22,6 +22,18 @@ struct MapperOptions {
   double hit_log_odds = 0.85;
   double miss_log_odds = -0.6;
   double clamp_log_odds = 2.0;
+  // A return marks the cell this far beyond its end point along the beam.
+  // Registration error scatters end points in front of a surface as often as
+  // behind it; the cell behind the face is the surface's own.
+  double mark_depth_m = 0.025;
+  // Returns from farther than this clear up to it and mark nothing: a small
+  // heading error moves far end points by more than a cell (0.5 deg is 9 cm
+  // at 10 m), which would thicken walls seen at grazing angles.
+  double max_mark_range_m = 10.0;
+  // The finished grid drops cells that no beam ever crossed and whose hits
+  // number less than this fraction of a neighbour's (stray end points behind
+  // a wall); 0 keeps them.
+  double stray_hit_ratio = 0.25;
   // Max-range beams clear this far, and never mark.
   double max_range_clear_m = 10.0;
   // Transient: the cell's occupancy probability once fell below this, with
@@ -76,11 +88,18 @@ struct MapperOptions {
   // sensor, so that leaf lines run through the middle of the leaf, where its
   // hinge axis is.
   double leaf_thickness_m = 0.04;
-  // A dynamic candidate lying on cells that are occupied in the grid (every
-  // one of its samples within a cell of an occupied cell, over more than
-  // this fraction of its middle) is a wall seen with registration error, not
-  // a leaf: a leaf that moved leaves free cells behind.
+  // A dynamic candidate lying on cells that are occupied in the grid (within
+  // wall_search_cells of an occupied cell over more than this fraction of
+  // its middle) is a wall seen with registration error, not a leaf: a leaf
+  // that moved leaves free cells behind.
   double max_candidate_on_wall = 0.5;
+  int wall_search_cells = 2;  // "within": this many cells either way
+  // A door's first angle needs this many dynamic observations (one stray
+  // dynamic line on a wall is registration error, a moved leaf is seen in
+  // many scans).
+  int min_dynamic_observations = 3;
+  // Hinges closer than this are one door (the weaker is dropped).
+  double min_door_separation_m = 0.3;
   // Beyond the paper, for whole logs (MapAll): a first pass learns which
   // cells are ever transient; a second pass over the same log treats them as
   // transient from its first scan, so a person or a door seen in a cell

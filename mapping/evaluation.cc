@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/geometry.h"
+
 namespace doornav::mapping {
 
 MappingEvaluation Evaluate(const DoorMap& dm, const Scenario& s, const OccupancyGrid& truth_grid,
@@ -10,16 +12,22 @@ MappingEvaluation Evaluate(const DoorMap& dm, const Scenario& s, const Occupancy
                            double match_m) {
   MappingEvaluation e;
   e.true_doors = static_cast<int>(s.doors.size());
-  // The range of angles the log shows for each door.
+  // The range of angles at which the log's scans show each door's leaf.
   std::vector<double> lo(s.doors.size(), 1e9), hi(s.doors.size(), -1e9);
   for (const LogRecord& r : log) {
     if (!r.truth) continue;
+    const Pose2 laser = r.truth->pose * r.robot_T_laser;
     for (const auto& [id, a] : r.truth->doors) {
       for (size_t k = 0; k < s.doors.size(); ++k) {
-        if (s.doors[k].door.id == id) {
-          lo[k] = std::min(lo[k], a);
-          hi[k] = std::max(hi[k], a);
+        if (s.doors[k].door.id != id) continue;
+        const Segment leaf = s.doors[k].door.Leaf(a);
+        int on_leaf = 0;
+        for (int b = 0; b < r.scan.size() && on_leaf < kSeenBeams; ++b) {
+          on_leaf += r.scan.IsValid(b) && PointSegmentDistance(r.scan.Endpoint(b, laser), leaf) < kSeenDistanceM;
         }
+        if (on_leaf < kSeenBeams) continue;
+        lo[k] = std::min(lo[k], a);
+        hi[k] = std::max(hi[k], a);
       }
     }
   }
@@ -29,6 +37,9 @@ MappingEvaluation Evaluate(const DoorMap& dm, const Scenario& s, const Occupancy
     DoorRow row;
     row.id = t.id;
     row.detectable = hi[k] - lo[k] >= min_angle_diff_rad;
+    if (hi[k] < lo[k]) lo[k] = hi[k] = s.doors[k].angle_rad;  // never seen
+    row.seen_min_rad = lo[k];
+    row.seen_max_rad = hi[k];
     e.detectable_doors += row.detectable;
     int best = -1;
     double best_d = match_m;
@@ -66,12 +77,25 @@ MappingEvaluation Evaluate(const DoorMap& dm, const Scenario& s, const Occupancy
     e.length_error_m /= e.matched;
     e.range_error_rad /= e.matched;
   }
+  // The true static map of this log: the map's walls, and the leaves of the
+  // doors that never moved distinguishably in it (to a mapper they are walls).
+  std::vector<Segment> static_leaves;
+  for (size_t k = 0; k < s.doors.size(); ++k) {
+    if (e.doors[k].detectable) continue;
+    for (double a = lo[k]; a <= hi[k] + 1e-9; a += 0.02) static_leaves.push_back(s.doors[k].door.Leaf(a));
+  }
   long occupied = 0, spurious = 0;
   for (int y = 0; y < dm.grid.height(); ++y) {
     for (int x = 0; x < dm.grid.width(); ++x) {
       if (dm.grid.State(CellIndex{x, y}) != CellState::kOccupied) continue;
       ++occupied;
-      spurious += truth_grid.StateAt(dm.grid.CellToWorld({x, y})) == CellState::kFree;
+      const Vec2 p = dm.grid.CellToWorld({x, y});
+      if (truth_grid.StateAt(p) != CellState::kFree) continue;
+      bool on_static_leaf = false;
+      for (const Segment& leaf : static_leaves) {
+        on_static_leaf = on_static_leaf || PointSegmentDistance(p, leaf) < dm.grid.resolution();
+      }
+      spurious += !on_static_leaf;
     }
   }
   e.spurious_occupied_fraction = occupied ? static_cast<double>(spurious) / occupied : 0.0;

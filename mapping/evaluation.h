@@ -13,7 +13,10 @@ namespace doornav::mapping {
 // A found door map against the scenario that made the log.
 struct DoorRow {
   std::string id;           // the true door
-  bool detectable = false;  // the log shows it at two angles >= min_angle_diff apart
+  // The log's scans show the leaf (kSeenBeams beams end on it) at two angles
+  // at least min_angle_diff apart.
+  bool detectable = false;
+  double seen_min_rad = 0.0, seen_max_rad = 0.0;  // the angles seen (when any)
   std::string found;        // the matching found door, or empty
   double hinge_error_m = 0.0, length_error_m = 0.0, range_error_rad = 0.0;
 };
@@ -30,6 +33,11 @@ struct MappingEvaluation {
   double spurious_occupied_fraction = 0.0;
   std::vector<DoorRow> doors;
 };
+
+// A leaf counts as seen in a scan when this many beams end within
+// kSeenDistanceM of it.
+inline constexpr int kSeenBeams = 10;
+inline constexpr double kSeenDistanceM = 0.04;
 
 // Matching: a true door and a found one whose hinges lie within match_m.
 MappingEvaluation Evaluate(const DoorMap& found, const Scenario& truth, const OccupancyGrid& truth_grid,
