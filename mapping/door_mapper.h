@@ -29,7 +29,7 @@ struct MapperOptions {
   // Returns from farther than this clear up to it and mark nothing: a small
   // heading error moves far end points by more than a cell (0.5 deg is 9 cm
   // at 10 m), which would thicken walls seen at grazing angles.
-  double max_mark_range_m = 10.0;
+  double max_mark_range_m = 5.0;
   // The finished grid drops cells that no beam ever crossed and whose hits
   // number less than this fraction of a neighbour's (stray end points behind
   // a wall); 0 keeps them.
@@ -160,6 +160,7 @@ class DoorMapper {
   const OccupancyGrid& grid() const { return grid_; }
   const std::vector<LeafCandidate>& candidates() const { return candidates_; }
   const std::vector<LeafCandidate>& scan_segments() const { return scan_segments_; }
+  const std::vector<uint16_t>& hits() const { return hits_; }
   const MapperStats& stats() const { return stats_; }
   const MapperOptions& options() const { return options_; }
 

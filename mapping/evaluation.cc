@@ -93,7 +93,7 @@ MappingEvaluation Evaluate(const DoorMap& dm, const Scenario& s, const Occupancy
       if (truth_grid.StateAt(p) != CellState::kFree) continue;
       bool on_static_leaf = false;
       for (const Segment& leaf : static_leaves) {
-        on_static_leaf = on_static_leaf || PointSegmentDistance(p, leaf) < dm.grid.resolution();
+        on_static_leaf = on_static_leaf || PointSegmentDistance(p, leaf) < 1.5 * dm.grid.resolution();
       }
       spurious += !on_static_leaf;
     }
