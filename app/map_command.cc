@@ -31,12 +31,14 @@ struct MapArgs {
   std::string json;
   double noise_xy = 0.0, noise_theta = 0.0;
   double max_range = 50.0;
+  double mark_range = mapping::MapperOptions{}.max_mark_range_m;
+  bool single_pass = false;
 };
 
 nlohmann::json EvaluationJson(const mapping::MappingEvaluation& e) {
   nlohmann::json per_door = nlohmann::json::array();
   for (const mapping::DoorRow& d : e.doors) {
-    nlohmann::json row = {{"id", d.id}, {"detectable", d.detectable}};
+    nlohmann::json row = {{"id", d.id}, {"detectable", d.detectable}, {"seen_range_rad", {d.seen_min_rad, d.seen_max_rad}}};
     if (!d.found.empty()) {
       row["found"] = d.found;
       row["hinge_error_m"] = d.hinge_error_m;
@@ -85,6 +87,8 @@ int RunMap(const MapArgs& args) {
   mapping::MapperOptions o;
   o.pose_noise_xy_m = args.noise_xy;
   o.pose_noise_theta_rad = args.noise_theta;
+  o.max_mark_range_m = args.mark_range;
+  o.two_pass = !args.single_pass;
   // Grid cells aligned with the truth map when there is one.
   std::optional<Scenario> scenario;
   Vec2 min_corner = lo - Vec2(1.0, 1.0), max_corner = hi + Vec2(1.0, 1.0);
@@ -128,7 +132,8 @@ int RunMap(const MapArgs& args) {
                             }()},
                            {"dynamic_points", mapper.stats().dynamic_points},
                            {"freed_points", mapper.stats().freed_points},
-                           {"pose_noise", {args.noise_xy, args.noise_theta}}};
+                           {"pose_noise", {args.noise_xy, args.noise_theta}},
+                           {"passes", o.two_pass ? 2 : 1}};
   if (scenario) {
     report["evaluation"] = EvaluationJson(mapping::Evaluate(
         dm, *scenario, LoadRosMap(scenario->map_file).grid, log, o.min_angle_diff_rad));
@@ -168,6 +173,12 @@ void AddMapCommand(CLI::App* app, Runner* run) {
   sub->add_option("--pose-noise-theta", args->noise_theta, "Gaussian pose noise added, theta (rad)")
       ->check(CLI::Range(0.0, 1.0));
   sub->add_option("--max-range", args->max_range, "CARMEN readings at or beyond this are max range (m)");
+  sub->add_option("--mark-range", args->mark_range,
+                  "Returns from farther than this clear but do not mark (m; default 5: 0.5 deg of heading error "
+                  "moves an end point 4 cm there)")
+      ->check(CLI::Range(0.5, 100.0));
+  sub->add_flag("--single-pass", args->single_pass,
+                "One pass over the log, as online (default: two, the second knowing every transient cell)");
   sub->add_option("--json", args->json, "Write a JSON report here");
   sub->callback([run, args] { *run = [args] { return RunMap(*args); }; });
 }

@@ -158,8 +158,9 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
     extractor_.Extract(scan, &segs);
     for (const ScanSegment& sg : segs) {
       const double len = sg.length();
-      if (len < options_.leaf_min_m || len > options_.leaf_max_m) continue;
-      scan_segments_.push_back(Observed(map_T_laser * sg.a, map_T_laser * sg.b, scan_index, origin));
+      if (len < options_.leaf_min_m) continue;
+      (len > options_.leaf_max_m ? wall_segments_ : scan_segments_)
+          .push_back(Observed(map_T_laser * sg.a, map_T_laser * sg.b, scan_index, origin));
     }
   }
   // The freed set: points of the last freed_window_scans scans, lined once
@@ -388,9 +389,20 @@ std::vector<Door> DoorMapper::ExtractDoors() const {
   struct Cluster {
     Vec2 sum = Vec2::Zero();
     int count = 0;
+    bool flush = false;  // from a wall edge: weighed after the others
     Vec2 centre() const { return sum / count; }
   };
   std::vector<Cluster> clusters;
+  auto add_hypothesis = [&](const Vec2& p, bool flush) {
+    for (Cluster& k : clusters) {
+      if (k.flush == flush && (k.centre() - p).norm() < options_.hinge_match_m) {
+        k.sum += p;
+        ++k.count;
+        return;
+      }
+    }
+    clusters.push_back({p, 1, flush});
+  };
   for (size_t i = 0; i < n_dynamic; ++i) {
     const LeafCandidate& ci = obs[i];
     const Vec2 ui = (ci.b - ci.a).normalized();
@@ -410,19 +422,45 @@ std::vector<Door> DoorMapper::ExtractDoors() const {
       const double diff = std::abs(AngleDiff(std::atan2(fi.y() - p.y(), fi.x() - p.x()),
                                              std::atan2(fj.y() - p.y(), fj.x() - p.x())));
       if (diff < options_.min_angle_diff_rad || diff > options_.max_rotation_rad) continue;
-      bool merged = false;
-      for (Cluster& k : clusters) {
-        if ((k.centre() - p).norm() < options_.hinge_match_m) {
-          k.sum += p;
-          ++k.count;
-          merged = true;
-          break;
-        }
-      }
-      if (!merged) clusters.push_back({p, 1});
+      add_hypothesis(p, false);
     }
   }
-  std::sort(clusters.begin(), clusters.end(), [](const Cluster& a, const Cluster& b) { return a.count > b.count; });
+  // A door flush with its wall, closed, is one polygon edge with the wall
+  // (Fig. 3, door 2): the hinge is then where a dynamic candidate's line
+  // crosses a wall edge, near the candidate's end.
+  for (size_t i = 0; i < n_dynamic && options_.use_scan_segments; ++i) {
+    const LeafCandidate& ci = obs[i];
+    const Vec2 ui = (ci.b - ci.a).normalized();
+    const Vec2 mi = 0.5 * (ci.a + ci.b);
+    const double li = (ci.b - ci.a).norm();
+    for (const LeafCandidate& w : wall_segments_) {
+      const double lw = (w.b - w.a).norm();
+      if ((0.5 * (w.a + w.b) - mi).norm() > 0.5 * (li + lw) + search) continue;
+      const Vec2 uw = (w.b - w.a) / lw;
+      const double denom = Cross(ui, uw);
+      if (std::abs(denom) < min_sin) continue;
+      const Vec2 p = ci.a + ui * (Cross(w.a - ci.a, uw) / denom);
+      const double t = (p - w.a).dot(uw);
+      Vec2 fi;
+      if (t < 0 || t > lw || !at_end(ci, p, &fi)) continue;
+      const double hi = std::atan2(fi.y() - p.y(), fi.x() - p.x());
+      bool distinguishable = false;
+      for (const Vec2& side : {uw, Vec2(-uw)}) {
+        const double diff = std::abs(AngleDiff(hi, std::atan2(side.y(), side.x())));
+        distinguishable |= diff >= options_.min_angle_diff_rad && diff <= options_.max_rotation_rad &&
+                           (side.dot(uw) > 0 ? lw - t : t) >= options_.leaf_min_m;
+      }
+      if (distinguishable) add_hypothesis(p, true);
+    }
+  }
+  // Leaf-and-leaf hinges first (a recessed door's leaf also crosses the wall
+  // face, a little off its hinge), each kind the best supported first.
+  std::sort(clusters.begin(), clusters.end(), [](const Cluster& a, const Cluster& b) {
+    return a.flush != b.flush ? !a.flush : a.count > b.count;
+  });
+  auto line_of = [&](const AtHinge& a) -> const LeafCandidate& {
+    return a.observation >= 0 ? obs[a.observation] : wall_segments_[-1 - a.observation];
+  };
   std::vector<Door> doors;
   // Each observation explains one door at most: a door takes the
   // observations of its angles, and later (weaker) hinges do not see them.
@@ -439,6 +477,19 @@ std::vector<Door> DoorMapper::ExtractDoors() const {
       if (explained[k] || !at_end(obs[k], h0, &far) || !is_leaf(k, h0, far)) continue;
       at.push_back({std::atan2(far.y() - h0.y(), far.x() - h0.x()), (far - h0).norm(), obs[k].scan, k < n_dynamic,
                     static_cast<int>(k)});
+    }
+    // Wall edges through the hinge: the wall on either side of it, as an
+    // angle of the leaf when the edge runs on for a leaf's length (a closed
+    // flush door, or the wall behind the hinge: that one is there whatever
+    // the door does, so it is never an angle apart from the others).
+    for (size_t k = 0; k < wall_segments_.size() && options_.use_scan_segments; ++k) {
+      const LeafCandidate& w = wall_segments_[k];
+      const double lw = (w.b - w.a).norm();
+      const Vec2 uw = (w.b - w.a) / lw;
+      const double t = (h0 - w.a).dot(uw);
+      if (t < 0 || t > lw || std::abs(Cross(uw, h0 - w.a)) > options_.flush_tolerance_m) continue;
+      if (lw - t >= options_.leaf_min_m) at.push_back({std::atan2(uw.y(), uw.x()), -1.0, w.scan, false, -1 - int(k)});
+      if (t >= options_.leaf_min_m) at.push_back({std::atan2(-uw.y(), -uw.x()), -1.0, w.scan, false, -1 - int(k)});
     }
     if (at.size() < 2) continue;
     std::sort(at.begin(), at.end(), [](const AtHinge& a, const AtHinge& b) { return a.heading < b.heading; });
@@ -507,7 +558,7 @@ std::vector<Door> DoorMapper::ExtractDoors() const {
     for (const Mode* m : taken_modes) {
       const double w = 1.0 / m->members.size();
       for (const AtHinge* a : m->members) {
-        const LeafCandidate& o = obs[a->observation];
+        const LeafCandidate& o = line_of(*a);
         const Vec2 u = (o.b - o.a).normalized();
         const Eigen::Vector2d nrm(-u.y(), u.x());
         A += w * nrm * nrm.transpose();
@@ -525,9 +576,11 @@ std::vector<Door> DoorMapper::ExtractDoors() const {
     for (const Mode* m : taken_modes) {
       std::vector<double> far;
       for (const AtHinge* a : m->members) {
+        if (a->far_m < 0) continue;  // a wall edge: no length
         const LeafCandidate& o = obs[a->observation];
         far.push_back(std::max((o.a - hinge).norm(), (o.b - hinge).norm()));
       }
+      if (far.empty()) continue;
       std::sort(far.begin(), far.end());
       length = std::max(length, far[std::min(far.size() - 1, far.size() * 3 / 4)]);
     }
@@ -551,7 +604,9 @@ std::vector<Door> DoorMapper::ExtractDoors() const {
     }
     doors.push_back(d);
     for (const Mode* m : taken_modes) {
-      for (const AtHinge* a : m->members) explained[a->observation] = true;
+      for (const AtHinge* a : m->members) {
+        if (a->observation >= 0) explained[a->observation] = true;
+      }
     }
   }
   // Ids in order along x, then y.

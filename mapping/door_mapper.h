@@ -59,8 +59,11 @@ struct MapperOptions {
   // hypotheses closer than hinge_match_m are one hinge.
   double hinge_search_m = 0.3;
   double hinge_match_m = 0.15;
-  // An observation belongs to a hinge when its line passes this close to it.
+  // An observation belongs to a hinge when its line passes this close to it;
+  // a polygon edge longer than a leaf (a wall, with a closed flush door in
+  // it) when it passes this close.
   double line_tolerance_m = 0.08;
+  double flush_tolerance_m = 0.05;
   // Leaves at least this far apart in angle are distinguishable; at most
   // ~170 deg of rotation (the paper: 180 deg; a leaf and the wall it closes
   // against meet at a hinge at 180 deg, so the bound is kept a little below).
@@ -180,6 +183,7 @@ class DoorMapper {
   std::vector<uint16_t> hits_;
   std::vector<LeafCandidate> candidates_;
   std::vector<LeafCandidate> scan_segments_;  // leaf-length polygon edges of every scan
+  std::vector<LeafCandidate> wall_segments_;  // longer edges (walls; closed flush doors)
   std::vector<std::pair<Vec2, int>> freed_;  // point, scan
   bool second_pass_ = false;
   std::mt19937_64 rng_;

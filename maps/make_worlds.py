@@ -7,9 +7,11 @@ Run from anywhere: `python3 maps/make_worlds.py` rewrites the files in maps/.
 Only the Python standard library is used.
 """
 
+import argparse
 import json
 import math
 import os
+import random
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 RES = 0.05
@@ -44,14 +46,14 @@ class Grid:
                 if min(xa, xb) < cx < max(xa, xb):
                     row[i] = value
 
-    def save(self, name):
-        pgm = os.path.join(HERE, name + ".pgm")
+    def save(self, name, out_dir=HERE):
+        pgm = os.path.join(out_dir, name + ".pgm")
         with open(pgm + ".tmp", "wb") as f:
             f.write(b"P5\n%d %d\n255\n" % (self.w, self.h))
             for j in reversed(range(self.h)):  # image row 0 is the top (max y)
                 f.write(bytes(self.cells[j]))
         os.replace(pgm + ".tmp", pgm)
-        yaml = os.path.join(HERE, name + ".yaml")
+        yaml = os.path.join(out_dir, name + ".yaml")
         with open(yaml + ".tmp", "w") as f:
             f.write("image: %s.pgm\nmode: trinary\nresolution: %.2f\n"
                     "origin: [%.2f, %.2f, 0.0]\nnegate: 0\n"
@@ -93,8 +95,8 @@ def open_angle(d, fraction):
     return round(fraction * full, 4)
 
 
-def write_json(name, obj):
-    path = os.path.join(HERE, name)
+def write_json(name, obj, out_dir=HERE):
+    path = os.path.join(out_dir, name)
     text = json.dumps(obj, indent=2)
     with open(path + ".tmp", "w") as f:
         f.write(text + "\n")
@@ -312,9 +314,107 @@ def office():
     write_json("office-mapping.scenario.json", s)
 
 
+# --------------------------------------------------------------------------
+# random-SEED: a mapping world drawn at random, for testing the mapper on
+# worlds it was not tuned on: corridor length and width, rooms, 4-6 doors
+# (either wall, hinged left or right, swinging into the room or the
+# corridor, 0.8-1.0 m), their two angles, one person walking the corridor
+# and one crossing it. The doors change once while the robot is near the far
+# end; the robot drives there and back.
+# --------------------------------------------------------------------------
+def random_world(seed, out_dir):
+    rnd = random.Random(seed)
+    L = rnd.choice([14.0, 16.0, 18.0, 20.0, 22.0])
+    W = rnd.choice([1.8, 2.0, 2.2, 2.4])
+    north_top = round(W + WALL + rnd.uniform(3.5, 4.5), 1)
+
+    def partitions():
+        xs, x = [0.0], 0.0
+        while True:
+            x = round(x + rnd.uniform(3.5, 6.0), 1)
+            if x > L - 3.0:
+                break
+            xs.append(x)
+        return xs + [L]
+
+    rooms = {"south": partitions(), "north": partitions()}
+    g = Grid(-1.0, -5.0, L + 1.0, north_top + 1.0)
+    building(g, L, W, rooms["south"], rooms["north"], north_top)
+    # Furniture deep in the rooms, clear of every door's swing.
+    for wall, xs in rooms.items():
+        for x0, x1 in zip(xs, xs[1:]):
+            if rnd.random() < 0.6:
+                w, d = rnd.uniform(0.6, 1.6), rnd.uniform(0.4, 0.8)
+                fx = rnd.uniform(x0 + 0.3, x1 - 0.3 - w)
+                fy = (-4.0, -4.0 + d) if wall == "south" else (north_top - 0.1 - d, north_top - 0.1)
+                g.rect(fx, fy[0], fx + w, fy[1], OCC)
+    spec, taken = [], {"south": [], "north": []}
+    n_doors = rnd.randint(4, 6)
+    for attempt in range(200):
+        if len(spec) == n_doors:
+            break
+        wall = rnd.choice(["south", "north"])
+        length = rnd.choice([0.8, 0.9, 1.0])
+        xs = rooms[wall]
+        k = rnd.randrange(len(xs) - 1)
+        lo, hi = xs[k] + 0.4, xs[k + 1] - 0.4 - length
+        if hi <= lo:
+            continue
+        gx0 = round(rnd.uniform(lo, hi), 2)
+        if any(abs(gx0 - other) < length + 0.6 for other in taken[wall]):
+            continue
+        taken[wall].append(gx0)
+        hinge_at = rnd.choice(["left", "right"])
+        swing = "corridor" if rnd.random() < 0.3 else "room"
+        x_hinge = gx0 if hinge_at == "left" else round(gx0 + length, 2)
+        spec.append(("r%d" % (len(spec) + 1), wall, x_hinge, length, hinge_at, swing))
+    doors = corridor_doors(g, W, spec)
+    name = "random-%d" % seed
+    g.save(name, out_dir)
+    speed = 0.5
+    t_change = round((L - 2.0) / speed * rnd.uniform(0.85, 1.1), 1)
+    s = {"name": name,
+         "description": "A random mapping world (maps/make_worlds.py --random %d)." % seed,
+         "map": name + ".yaml", "doors": [],
+         "robot": {"start": [1.0, W / 2, 0.0], "radius": 0.3, "speed": speed},
+         "route": [[L - 1.0, W / 2], [1.0, W / 2]],
+         "laser": laser(), "odometry_noise": [0.05, 0.01, 0.05, 0.01],
+         "people": [{"radius": 0.25, "speed": round(rnd.uniform(0.4, 0.8), 2),
+                     "path": [[rnd.uniform(1.5, 4.0), 0.35], [rnd.uniform(L - 6.0, L - 2.0), 0.35]]},
+                    {"radius": 0.25, "speed": round(rnd.uniform(0.3, 0.6), 2),
+                     "path": [[rnd.uniform(4.0, L - 4.0), 0.3], [rnd.uniform(4.0, L - 4.0), W - 0.3]]}],
+         "seed": seed}
+    for d, (_, wall, _, length, _, swing) in zip(doors, spec):
+        sign = 1 if sum(d["opening_range"]) > 0 else -1
+        if swing == "corridor":
+            # Into the corridor only as far as leaves the robot its way.
+            top = math.asin(min(1.0, (W / 2 - 0.5) / length))
+            a, b = rnd.choice([(0.0, top), (top, 0.0)])
+        else:
+            a = rnd.uniform(0.0, 1.6)
+            b = rnd.uniform(0.0, 1.6)
+            while abs(a - b) < 0.5:
+                b = rnd.uniform(0.0, 1.6)
+            if rnd.random() < 0.4:
+                a, b = rnd.choice([(0.0, b), (a, 0.0)])  # closed at one of them
+        a, b = round(sign * a, 4), round(sign * b, 4)
+        s["doors"].append(dict(d, angle=a, schedule=[[0.0, a], [t_change, b]]))
+    write_json(name + ".scenario.json", s, out_dir)
+    return os.path.join(out_dir, name + ".scenario.json")
+
+
 if __name__ == "__main__":
-    doors = corridor()
-    corridor_scenarios(doors)
-    room_two_doors()
-    office()
-    print("wrote maps/corridor.{yaml,pgm}, maps/room-two-doors.{yaml,pgm} and scenarios")
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--random", type=int, metavar="SEED",
+                        help="write the random mapping world SEED (random-SEED.*) instead")
+    parser.add_argument("--out", default=HERE, help="directory for --random (default: maps/)")
+    args = parser.parse_args()
+    if args.random is not None:
+        os.makedirs(args.out, exist_ok=True)
+        print(random_world(args.random, args.out))
+    else:
+        doors = corridor()
+        corridor_scenarios(doors)
+        room_two_doors()
+        office()
+        print("wrote maps/corridor.{yaml,pgm}, maps/room-two-doors.{yaml,pgm} and scenarios")
