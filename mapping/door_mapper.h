@@ -65,10 +65,11 @@ struct MapperOptions {
   double line_tolerance_m = 0.08;
   double flush_tolerance_m = 0.05;
   // Leaves at least this far apart in angle are distinguishable; at most
-  // ~170 deg of rotation (the paper: 180 deg; a leaf and the wall it closes
-  // against meet at a hinge at 180 deg, so the bound is kept a little below).
+  // ~150 deg of rotation (the paper: 180 deg; but a leaf and the wall behind
+  // its hinge meet at up to 180 deg, and a piece of that wall seen a few
+  // times must not widen the range, so the bound is kept below).
   double min_angle_diff_rad = 0.35;
-  double max_rotation_rad = 2.97;
+  double max_rotation_rad = 2.6;
   // Observations at one hinge whose headings lie this close form one angle
   // (one "mode"); a mode of scan segments needs this many of them.
   double mode_tolerance_rad = 0.1;
