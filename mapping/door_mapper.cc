@@ -259,11 +259,21 @@ void DoorMapper::FindLines(const std::vector<Vec2>& points, int scan, const Vec2
     // the threshold.
     if (lines == 0 || hi - lo > options_.max_line_angle_rad) continue;
     if (longest < options_.leaf_min_m || longest > options_.leaf_max_m) continue;
-    // The mean line segment, with the length of the longest.
+    // The mean line segment, with the length of the longest: through the
+    // points' centroid along the mean direction, centred on their extent
+    // (points crowd at the end nearer the sensor; centred on the centroid
+    // the segment would run past the far end).
     const Vec2 u = dir_sum.normalized();
-    Vec2 centre = Vec2::Zero();
-    for (int i : c) centre += points[i];
-    centre /= static_cast<double>(c.size());
+    Vec2 centroid = Vec2::Zero();
+    for (int i : c) centroid += points[i];
+    centroid /= static_cast<double>(c.size());
+    double s_lo = 1e9, s_hi = -1e9;
+    for (int i : c) {
+      const double s = (points[i] - centroid).dot(u);
+      s_lo = std::min(s_lo, s);
+      s_hi = std::max(s_hi, s);
+    }
+    const Vec2 centre = centroid + 0.5 * (s_lo + s_hi) * u;
     candidates_.push_back(Observed(centre - 0.5 * longest * u, centre + 0.5 * longest * u, scan, origin));
     ++stats_.leaf_candidates;
   }
@@ -487,6 +497,8 @@ std::vector<Door> DoorMapper::ExtractDoors() const {
       const double lw = (w.b - w.a).norm();
       const Vec2 uw = (w.b - w.a) / lw;
       const double t = (h0 - w.a).dot(uw);
+      // (The hinge may lie a little past the edge's end: an open leaf hides
+      // the wall right at its hinge.)
       if (t < 0 || t > lw || std::abs(Cross(uw, h0 - w.a)) > options_.flush_tolerance_m) continue;
       if (lw - t >= options_.leaf_min_m) at.push_back({std::atan2(uw.y(), uw.x()), -1.0, w.scan, false, -1 - int(k)});
       if (t >= options_.leaf_min_m) at.push_back({std::atan2(-uw.y(), -uw.x()), -1.0, w.scan, false, -1 - int(k)});
@@ -571,20 +583,21 @@ std::vector<Door> DoorMapper::ExtractDoors() const {
       if ((fit - h0).norm() < options_.hinge_match_m) hinge = fit;
     }
     // The leaf: per angle, the upper quartile of the far ends' distances
-    // (the longest views are the least occluded); the longest angle wins.
-    double length = 0.0;
-    for (const Mode* m : taken_modes) {
+    // (the longest views are the least occluded).
+    auto length_at = [&](const Mode& m) {
       std::vector<double> far;
-      for (const AtHinge* a : m->members) {
+      for (const AtHinge* a : m.members) {
         if (a->far_m < 0) continue;  // a wall edge: no length
         const LeafCandidate& o = obs[a->observation];
         far.push_back(std::max((o.a - hinge).norm(), (o.b - hinge).norm()));
       }
-      if (far.empty()) continue;
+      if (far.empty()) return 0.0;
       std::sort(far.begin(), far.end());
-      length = std::max(length, far[std::min(far.size() - 1, far.size() * 3 / 4)]);
-    }
-    length = std::clamp(length, options_.leaf_min_m, options_.leaf_max_m);
+      return far[std::min(far.size() - 1, far.size() * 3 / 4)];
+    };
+    double longest = 0.0;
+    for (const Mode* m : taken_modes) longest = std::max(longest, length_at(*m));
+    longest = std::clamp(longest, options_.leaf_min_m, options_.leaf_max_m);
     // Which extreme is closed: the one that lines up with the wall.
     const double h_lo = NormalizeAngle(ref + lo), h_hi = NormalizeAngle(ref + hi);
     bool near_other = false;
@@ -592,8 +605,7 @@ std::vector<Door> DoorMapper::ExtractDoors() const {
     if (near_other) continue;
     Door d;
     d.hinge = hinge;
-    d.length_m = length;
-    if (ClosedScore(hinge, h_lo, length) >= ClosedScore(hinge, h_hi, length)) {
+    if (ClosedScore(hinge, h_lo, longest) >= ClosedScore(hinge, h_hi, longest)) {
       d.closed_heading_rad = h_lo;  // opens counter-clockwise
       d.opening_min_rad = 0.0;
       d.opening_max_rad = span;
@@ -602,6 +614,17 @@ std::vector<Door> DoorMapper::ExtractDoors() const {
       d.opening_min_rad = -span;
       d.opening_max_rad = 0.0;
     }
+    // The length: per angle seen often enough (min_length_observations leaf
+    // views), the upper quartile of the far ends' distances (the longest
+    // views are the least occluded); the longest angle's (a recessed closed
+    // leaf hides its ends behind the frame).
+    double length = 0.0;
+    for (const Mode* m : taken_modes) {
+      const long views = std::count_if(m->members.begin(), m->members.end(),
+                                       [](const AtHinge* a) { return a->far_m >= 0; });
+      if (views >= options_.min_length_observations) length = std::max(length, length_at(*m));
+    }
+    d.length_m = length > 0 ? std::clamp(length, options_.leaf_min_m, options_.leaf_max_m) : longest;
     doors.push_back(d);
     for (const Mode* m : taken_modes) {
       for (const AtHinge* a : m->members) {

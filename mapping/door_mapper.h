@@ -102,6 +102,9 @@ struct MapperOptions {
   // dynamic line on a wall is registration error, a moved leaf is seen in
   // many scans).
   int min_dynamic_observations = 3;
+  // A door's length is read from the angles seen at least this often (a
+  // piece of wall seen a few times past the hinge must not lengthen it).
+  int min_length_observations = 5;
   // Hinges closer than this are one door (the weaker is dropped).
   double min_door_separation_m = 0.3;
   // Beyond the paper, for whole logs (MapAll): a first pass learns which

@@ -1,0 +1,112 @@
+#!/usr/bin/env python3
+"""Door detection on random mapping worlds the mapper was not tuned on.
+
+For each seed: `maps/make_worlds.py --random SEED` draws a world (corridor,
+rooms, 4-6 doors hinged either way and swinging into the room or the
+corridor, a person walking the corridor and one crossing it), `doornav
+simulate` drives it there and back, `doornav map --truth` maps it. Prints one
+row per world and per setting, and the worst door errors.
+
+  bench/mapping_worlds.py --doornav build/app/doornav --seeds 1-20 [--noise]
+                          [--check] [--json R] [--work DIR]
+
+--check exits 1 unless, in every world, every detectable door is matched, no
+door is false, every hinge and length error is <= 0.05 m, and (without pose
+noise) the spurious occupied fraction is <= --max-spurious (default 0.01).
+Only the Python standard library is used.
+"""
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+NOISE = ["--pose-noise", "0.02", "--pose-noise-theta", "0.0087"]  # 2 cm, 0.5 deg
+
+
+def seeds(text):
+    out = []
+    for part in text.split(","):
+        if "-" in part:
+            a, b = part.split("-")
+            out.extend(range(int(a), int(b) + 1))
+        else:
+            out.append(int(part))
+    return out
+
+
+def run(cmd, ok=lambda r: r.returncode == 0):
+    r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    if not ok(r):
+        sys.exit("failed (%d): %s\n%s%s" % (r.returncode, " ".join(cmd), r.stdout, r.stderr))
+    return r.stdout
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--doornav", default=os.path.join(ROOT, "build", "app", "doornav"))
+    p.add_argument("--seeds", type=seeds, default=seeds("1-10"), help="e.g. 1-20 or 3,7,9")
+    p.add_argument("--noise", action="store_true", help="also map with 2 cm / 0.5 deg pose noise")
+    p.add_argument("--check", action="store_true", help="exit 1 when a target is missed")
+    p.add_argument("--max-spurious", type=float, default=0.01)
+    p.add_argument("--json", help="write every row here")
+    p.add_argument("--work", help="keep worlds, logs and maps here (default: a temporary directory)")
+    args = p.parse_args()
+    work = args.work or tempfile.mkdtemp(prefix="doornav-worlds-")
+    os.makedirs(work, exist_ok=True)
+    rows, failures = [], []
+    settings = [("none", [])] + ([("2 cm, 0.5 deg", NOISE)] if args.noise else [])
+    print("| world | pose noise | detectable | matched | false | worst hinge | worst length | spurious |")
+    print("|---|---|---|---|---|---|---|---|")
+    for seed in args.seeds:
+        scenario = run([sys.executable, os.path.join(ROOT, "maps", "make_worlds.py"),
+                        "--random", str(seed), "--out", work]).strip()
+        log = os.path.join(work, "random-%d.jsonl" % seed)
+        # simulate exits 1 when the robot touched someone (the person crossing
+        # the corridor walks into it; the robot stops and waits): fine here.
+        run([args.doornav, "simulate", scenario, "--out", log],
+            ok=lambda r: r.returncode == 0 or (r.returncode == 1 and "route finished" in r.stdout))
+        for label, extra in settings:
+            out = os.path.join(work, "map-%d-%s" % (seed, "noisy" if extra else "clean"))
+            run([args.doornav, "map", log, "--out", out, "--truth", scenario, "--json", out + ".json"] + extra)
+            with open(out + ".json") as f:
+                r = json.load(f)
+            found = [d for d in r["per_door"] if "found" in d]
+            hinge = max([d["hinge_error_m"] for d in found], default=0.0)
+            length = max([d["length_error_m"] for d in found], default=0.0)
+            row = {"seed": seed, "pose_noise": label, "detectable": r["detectable_doors"],
+                   "matched_detectable": sum(1 for d in r["per_door"] if d["detectable"] and "found" in d),
+                   "false_doors": r["false_doors"], "worst_hinge_error_m": hinge,
+                   "worst_length_error_m": length, "spurious_occupied_fraction": r["spurious_occupied_fraction"]}
+            rows.append(row)
+            print("| random-%d | %s | %d | %d | %d | %.3f m | %.3f m | %.2f %% |" % (
+                seed, label, row["detectable"], row["matched_detectable"], row["false_doors"], hinge, length,
+                100 * row["spurious_occupied_fraction"]))
+            why = []
+            if row["matched_detectable"] < row["detectable"]:
+                why.append("missed %d" % (row["detectable"] - row["matched_detectable"]))
+            if row["false_doors"]:
+                why.append("%d false" % row["false_doors"])
+            if hinge > 0.05 or length > 0.05:
+                why.append("hinge %.3f / length %.3f m" % (hinge, length))
+            if not extra and row["spurious_occupied_fraction"] > args.max_spurious:
+                why.append("spurious %.2f %%" % (100 * row["spurious_occupied_fraction"]))
+            if why:
+                failures.append("random-%d (%s): %s" % (seed, label, ", ".join(why)))
+    if args.json:
+        with open(args.json + ".tmp", "w") as f:
+            json.dump({"worlds": rows, "failures": failures}, f, indent=1)
+        os.replace(args.json + ".tmp", args.json)
+    for f in failures:
+        print("target missed: " + f)
+    if not args.work:
+        subprocess.run(["rm", "-rf", work])
+    return 1 if (args.check and failures) else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
