@@ -529,8 +529,11 @@ std::vector<Door> DoorMapper::ExtractDoors() const {
     }
     modes.erase(std::remove_if(modes.begin(), modes.end(),
                                [&](const Mode& m) {
-                                 return m.dynamic == 0 &&
-                                        static_cast<int>(m.members.size()) < options_.min_mode_observations;
+                                 if (m.dynamic > 0) return false;
+                                 const bool walls_only = std::all_of(m.members.begin(), m.members.end(),
+                                                                     [](const AtHinge* a) { return a->far_m < 0; });
+                                 return static_cast<int>(m.scans.size()) <
+                                        (walls_only ? options_.min_wall_edge_scans : options_.min_mode_observations);
                                }),
                 modes.end());
     if (modes.empty()) continue;
@@ -614,15 +617,22 @@ std::vector<Door> DoorMapper::ExtractDoors() const {
       d.opening_min_rad = -span;
       d.opening_max_rad = 0.0;
     }
-    // The length: per angle seen often enough (min_length_observations leaf
-    // views), the upper quartile of the far ends' distances (the longest
-    // views are the least occluded); the longest angle's (a recessed closed
-    // leaf hides its ends behind the frame).
+    // The length: per open angle seen often enough (min_length_observations
+    // leaf views), the upper quartile of the far ends' distances (the
+    // longest views are the least occluded); the longest angle's. Open, the
+    // free end stands in free space; closed, a recessed leaf hides its ends
+    // behind the frame and a flush one runs on into the wall (used only
+    // when no open angle was seen often enough).
     double length = 0.0;
-    for (const Mode* m : taken_modes) {
-      const long views = std::count_if(m->members.begin(), m->members.end(),
-                                       [](const AtHinge* a) { return a->far_m >= 0; });
-      if (views >= options_.min_length_observations) length = std::max(length, length_at(*m));
+    for (int closed_too = 0; closed_too < 2 && length == 0.0; ++closed_too) {
+      for (const Mode* m : taken_modes) {
+        const bool closed = std::abs(AngleDiff(m->heading, d.closed_heading_rad)) < options_.mode_tolerance_rad;
+        const long views = std::count_if(m->members.begin(), m->members.end(),
+                                         [](const AtHinge* a) { return a->far_m >= 0; });
+        if ((closed_too || !closed) && views >= options_.min_length_observations) {
+          length = std::max(length, length_at(*m));
+        }
+      }
     }
     d.length_m = length > 0 ? std::clamp(length, options_.leaf_min_m, options_.leaf_max_m) : longest;
     doors.push_back(d);

@@ -64,6 +64,10 @@ struct MapperOptions {
   // it) when it passes this close.
   double line_tolerance_m = 0.08;
   double flush_tolerance_m = 0.05;
+  // An angle seen only as wall edges (a closed flush door) needs this many
+  // scans: registration error makes stray dynamic lines by walls, and a
+  // closed door by the robot's way is seen in many scans.
+  int min_wall_edge_scans = 10;
   // Leaves at least this far apart in angle are distinguishable; at most
   // ~150 deg of rotation (the paper: 180 deg; but a leaf and the wall behind
   // its hinge meet at up to 180 deg, and a piece of that wall seen a few
@@ -106,7 +110,7 @@ struct MapperOptions {
   // piece of wall seen a few times past the hinge must not lengthen it).
   int min_length_observations = 5;
   // Hinges closer than this are one door (the weaker is dropped).
-  double min_door_separation_m = 0.3;
+  double min_door_separation_m = 0.5;
   // Beyond the paper, for whole logs (MapAll): a first pass learns which
   // cells are ever transient; a second pass over the same log treats them as
   // transient from its first scan, so a person or a door seen in a cell
