@@ -8,6 +8,7 @@
 #include "core/file_util.h"
 #include "core/ros_map.h"
 #include "core/scenario.h"
+#include "mapping/evaluation.h"
 #include "sim/simulator.h"
 #include "tests/test_util.h"
 
@@ -23,11 +24,31 @@ std::vector<LogRecord> Simulate(const Scenario& s, const OccupancyGrid& grid) {
   return log;
 }
 
+// The whole log, as `doornav map` does (two passes unless o.two_pass is off).
 DoorMapper MapLog(const std::vector<LogRecord>& log, const OccupancyGrid& truth,
                   const MapperOptions& o = {}) {
   DoorMapper m(truth.MinCorner(), truth.MaxCorner(), o);
-  for (const LogRecord& r : log) m.AddScan(r.truth->pose * r.robot_T_laser, r.scan);
+  m.MapAll(
+      log.size(), [&](size_t i) { return log[i].truth->pose * log[i].robot_T_laser; },
+      [&](size_t i) -> const LaserScan& { return log[i].scan; });
   return m;
+}
+
+struct MappedWorld {
+  Scenario scenario;
+  RosMap truth;
+  std::vector<LogRecord> log;
+  DoorMap map;
+  MappingEvaluation eval;
+};
+
+MappedWorld MapWorld(const std::string& scenario, const MapperOptions& o = {}) {
+  MappedWorld w{LoadScenario(SourcePath(scenario)), {}, {}, {}, {}};
+  w.truth = LoadRosMap(w.scenario.map_file);
+  w.log = Simulate(w.scenario, w.truth.grid);
+  w.map = MapLog(w.log, w.truth.grid, o).Finish();
+  w.eval = Evaluate(w.map, w.scenario, w.truth.grid, w.log, o.min_angle_diff_rad);
+  return w;
 }
 
 double SpuriousFraction(const OccupancyGrid& ours, const OccupancyGrid& truth) {
@@ -86,6 +107,95 @@ TEST(DoorMapperTest, StaticWorldWithAWalkingPersonMapsCleanlyAndHasNoDoors) {
   EXPECT_GT(m.stats().dynamic_points, 0);  // the person was seen as dynamic
 }
 
+// The targets on both shipped mapping worlds, with and without pose
+// noise: every detectable door matched, no false door, hinge and length
+// within 5 cm; spurious occupied cells at most 1 % without noise. With 2 cm /
+// 0.5 deg of noise on every pose the spurious fraction is 3-5 % (the README
+// says so); the bound here only guards against it getting worse.
+struct WorldCase {
+  const char* scenario;
+  bool noise;
+};
+
+class MappingWorldTest : public ::testing::TestWithParam<WorldCase> {};
+
+TEST_P(MappingWorldTest, EveryDetectableDoorMatchedNoFalseDoorErrorsWithinFiveCentimetres) {
+  MapperOptions o;
+  if (GetParam().noise) {
+    o.pose_noise_xy_m = 0.02;
+    o.pose_noise_theta_rad = 0.0087;
+  }
+  const MappedWorld w = MapWorld(GetParam().scenario, o);
+  EXPECT_GE(w.eval.detectable_doors, 6);
+  EXPECT_EQ(w.eval.missed, 0);
+  EXPECT_EQ(w.eval.false_doors, 0);
+  for (const DoorRow& row : w.eval.doors) {
+    if (row.detectable) EXPECT_FALSE(row.found.empty()) << row.id;
+    if (row.found.empty()) continue;
+    EXPECT_LE(row.hinge_error_m, 0.05) << row.id;
+    EXPECT_LE(row.length_error_m, 0.05) << row.id;
+    EXPECT_LE(row.range_error_rad, 0.1) << row.id;
+  }
+  EXPECT_LE(w.eval.spurious_occupied_fraction, GetParam().noise ? 0.06 : 0.01);
+}
+
+INSTANTIATE_TEST_SUITE_P(Worlds, MappingWorldTest,
+                         ::testing::Values(WorldCase{"maps/corridor-mapping.scenario.json", false},
+                                           WorldCase{"maps/corridor-mapping.scenario.json", true},
+                                           WorldCase{"maps/office-mapping.scenario.json", false},
+                                           WorldCase{"maps/office-mapping.scenario.json", true}),
+                         [](const auto& info) {
+                           std::string name = info.param.scenario;
+                           name = name.substr(5, name.find('.') - 5);
+                           for (char& c : name) c = c == '-' ? '_' : c;
+                           return name + (info.param.noise ? "_pose_noise" : "");
+                         });
+
+TEST(DoorMapperTest, TheSecondPassFindsTheDoorsOnePassMissesAndLeavesNoTrace) {
+  MapperOptions one;
+  one.two_pass = false;
+  const MappedWorld single = MapWorld("maps/corridor-mapping.scenario.json", one);
+  const MappedWorld two = MapWorld("maps/corridor-mapping.scenario.json");
+  // One pass (as online): a door seen first open and then closed gives
+  // dynamic points only where the doorway had been seen free before.
+  EXPECT_LT(single.eval.matched, two.eval.matched);
+  EXPECT_EQ(two.eval.matched, two.eval.detectable_doors);
+  EXPECT_LT(two.eval.spurious_occupied_fraction, single.eval.spurious_occupied_fraction);
+}
+
+TEST(DoorMapperTest, DetectableMeansTheScansShowTheLeafAtTwoAngles) {
+  // office o7 moves from -0.5 to -1.5 rad behind the robot: its new angle
+  // stands edge-on to every later scan, so it is not detectable.
+  const MappedWorld w = MapWorld("maps/office-mapping.scenario.json");
+  ASSERT_EQ(w.eval.doors.size(), 7u);
+  for (const DoorRow& row : w.eval.doors) {
+    EXPECT_EQ(row.detectable, row.id != "o7") << row.id;
+    if (row.id == "o7") EXPECT_LT(row.seen_max_rad - row.seen_min_rad, 0.35);
+  }
+}
+
+TEST(DoorMapperTest, AFlushDoorSeenOpenThenClosedIsFoundFromTheWallEdge) {
+  // corridor-mapping's d7 hangs flush with the corridor wall; here it is open
+  // (0.6 rad, into the corridor) on the way out and closed on the way back,
+  // when it is one polygon edge with the wall (the paper's Fig. 3, door 2).
+  Scenario s = LoadScenario(SourcePath("maps/corridor-mapping.scenario.json"));
+  ScenarioDoor& d7 = s.doors[6];
+  ASSERT_EQ(d7.door.id, "d7");
+  d7.angle_rad = 0.6;
+  d7.schedule = {{0.0, 0.6}, {60.0, 0.0}};
+  const RosMap truth = LoadRosMap(s.map_file);
+  const std::vector<LogRecord> log = Simulate(s, truth.grid);
+  const DoorMap dm = MapLog(log, truth.grid).Finish();
+  const Door* found = nullptr;
+  for (const Door& d : dm.doors) {
+    if ((d.hinge - d7.door.hinge).norm() < 0.05) found = &d;
+  }
+  ASSERT_NE(found, nullptr);
+  EXPECT_NEAR(std::abs(AngleDiff(found->closed_heading_rad, d7.door.closed_heading_rad)), 0.0, 0.05);
+  EXPECT_NEAR(found->opening_max_rad - found->opening_min_rad, 0.6, 0.05);
+  EXPECT_NEAR(found->length_m, d7.door.length_m, 0.05);
+}
+
 TEST(DoorMapperTest, MappingRunFindsADoorThatMovedInViewAndNoFalseDoors) {
   const Scenario s = LoadScenario(SourcePath("maps/corridor-mapping.scenario.json"));
   const RosMap truth = LoadRosMap(s.map_file);
@@ -100,8 +210,9 @@ TEST(DoorMapperTest, MappingRunFindsADoorThatMovedInViewAndNoFalseDoors) {
     false_doors += !is_true;
     if ((d.hinge - d8.hinge).norm() < 0.15) {
       ++matched;
-      EXPECT_NEAR(d.length_m, d8.length_m, 0.1);
-      EXPECT_NEAR(std::abs(d.opening_max_rad - d.opening_min_rad), 0.5, 0.1);
+      EXPECT_NEAR(d.length_m, d8.length_m, 0.05);
+      EXPECT_NEAR((d.hinge - d8.hinge).norm(), 0.0, 0.05);
+      EXPECT_NEAR(std::abs(d.opening_max_rad - d.opening_min_rad), 0.5, 0.05);
     }
   }
   EXPECT_EQ(matched, 1);
