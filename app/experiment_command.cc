@@ -347,6 +347,8 @@ nlohmann::json Mapping(const ExperimentArgs& /*args*/, const fs::path& dir, std:
          "| world | pose noise | detectable | matched | missed | false | hinge err | length err | spurious occupied |\n"
          "|---|---|---|---|---|---|---|---|---|\n";
   std::string csv = "world,noise_xy_m,noise_theta_rad,detectable,matched,missed,false_doors,hinge_error_m,length_error_m,spurious\n";
+  int all_missed = 0, all_false = 0;
+  double worst_clean = 0.0, worst_noisy = 0.0;
   for (const std::string world : {"corridor-mapping", "office-mapping"}) {
   const Scenario s = LoadScenario(Shipped("maps/" + world + ".scenario.json"));
   const RosMap truth = LoadRosMap(s.map_file);
@@ -365,16 +367,20 @@ nlohmann::json Mapping(const ExperimentArgs& /*args*/, const fs::path& dir, std:
     const DoorMap dm = m.Finish();
     const mapping::MappingEvaluation ev = mapping::Evaluate(dm, s, truth.grid, log, o.min_angle_diff_rad);
     const int detectable = ev.detectable_doors, matched = ev.matched, false_doors = ev.false_doors;
+    const int missed = ev.missed;
+    all_missed += missed;
+    all_false += false_doors;
+    (noisy ? worst_noisy : worst_clean) = std::max(noisy ? worst_noisy : worst_clean, ev.spurious_occupied_fraction);
     const double hinge = ev.hinge_error_m, length = ev.length_error_m;
     const double frac = ev.spurious_occupied_fraction;
     char row[256];
     std::snprintf(row, sizeof(row), "| %s | %s | %d | %d | %d | %d | %.3f m | %.3f m | %.1f %% |\n",
-                  world.c_str(), noisy ? "2 cm, 0.5°" : "none", detectable, matched, detectable - matched, false_doors,
+                  world.c_str(), noisy ? "2 cm, 0.5°" : "none", detectable, matched, missed, false_doors,
                   hinge, length, 100 * frac);
     *md += row;
     char line[200];
     std::snprintf(line, sizeof(line), "%s,%.3f,%.4f,%d,%d,%d,%d,%.4f,%.4f,%.4f\n", world.c_str(), o.pose_noise_xy_m,
-                  o.pose_noise_theta_rad, detectable, matched, detectable - matched, false_doors,
+                  o.pose_noise_theta_rad, detectable, matched, missed, false_doors,
                   hinge, length, frac);
     csv += line;
     summary[world][noisy ? "noisy" : "exact"] = {{"detectable_doors", detectable}, {"matched", matched},
@@ -387,11 +393,15 @@ nlohmann::json Mapping(const ExperimentArgs& /*args*/, const fs::path& dir, std:
   }
   }
   WriteText(dir / "mapping.csv", csv);
-  *md += "\nPaper: every door seen at two distinguishable angles is discovered. Ours finds few: "
-         "most doors give dynamic evidence at one angle only (a door opening into a room never "
-         "seen before leaves no dynamic points at its new angle, and the hinge end of a leaf "
-         "is often hidden by its frame), and people walking the same line repeatedly leave "
-         "occupied traces.\n\n![corridor](mapping_corridor-mapping.png)\n![office](mapping_office-mapping.png)\n\n";
+  char verdict[512];
+  std::snprintf(verdict, sizeof(verdict),
+                "\nPaper: every door seen at two distinguishable angles is discovered. Ours: %d detectable "
+                "door%s missed and %d false door%s over the four runs; spurious occupied cells at most "
+                "%.1f %% without pose noise and %.1f %% with it (target 1 %%).\n\n",
+                all_missed, all_missed == 1 ? "" : "s", all_false, all_false == 1 ? "" : "s", 100 * worst_clean,
+                100 * worst_noisy);
+  *md += verdict;
+  *md += "![corridor](mapping_corridor-mapping.png)\n![office](mapping_office-mapping.png)\n\n";
   return summary;
 }
 
