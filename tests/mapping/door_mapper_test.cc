@@ -117,6 +117,8 @@ struct WorldCase {
   bool noise;
 };
 
+void PrintTo(const WorldCase& c, std::ostream* os) { *os << c.scenario << (c.noise ? " with pose noise" : ""); }
+
 class MappingWorldTest : public ::testing::TestWithParam<WorldCase> {};
 
 TEST_P(MappingWorldTest, EveryDetectableDoorMatchedNoFalseDoorErrorsWithinFiveCentimetres) {
