@@ -44,6 +44,7 @@ nlohmann::json EvaluationJson(const mapping::MappingEvaluation& e) {
       row["hinge_error_m"] = d.hinge_error_m;
       row["length_error_m"] = d.length_error_m;
       row["range_error_rad"] = d.range_error_rad;
+      row["closed_heading_error_rad"] = d.closed_heading_error_rad;
     }
     per_door.push_back(row);
   }

@@ -60,8 +60,8 @@ def main():
     os.makedirs(work, exist_ok=True)
     rows, failures = [], []
     settings = [("none", [])] + ([("2 cm, 0.5 deg", NOISE)] if args.noise else [])
-    print("| world | pose noise | detectable | matched | false | worst hinge | worst length | spurious |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| world | pose noise | detectable | matched | false | worst hinge | worst length | closed heading > 0.1 rad | spurious |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for seed in args.seeds:
         scenario = run([sys.executable, os.path.join(ROOT, "maps", "make_worlds.py"),
                         "--random", str(seed), "--out", work]).strip()
@@ -78,14 +78,16 @@ def main():
             found = [d for d in r["per_door"] if "found" in d]
             hinge = max([d["hinge_error_m"] for d in found], default=0.0)
             length = max([d["length_error_m"] for d in found], default=0.0)
+            closed_off = sum(1 for d in found if d["closed_heading_error_rad"] > 0.1)
             row = {"seed": seed, "pose_noise": label, "detectable": r["detectable_doors"],
                    "matched_detectable": sum(1 for d in r["per_door"] if d["detectable"] and "found" in d),
                    "false_doors": r["false_doors"], "worst_hinge_error_m": hinge,
-                   "worst_length_error_m": length, "spurious_occupied_fraction": r["spurious_occupied_fraction"]}
+                   "worst_length_error_m": length, "closed_heading_off": closed_off, "found": len(found),
+                   "spurious_occupied_fraction": r["spurious_occupied_fraction"]}
             rows.append(row)
-            print("| random-%d | %s | %d | %d | %d | %.3f m | %.3f m | %.2f %% |" % (
+            print("| random-%d | %s | %d | %d | %d | %.3f m | %.3f m | %d of %d | %.2f %% |" % (
                 seed, label, row["detectable"], row["matched_detectable"], row["false_doors"], hinge, length,
-                100 * row["spurious_occupied_fraction"]))
+                closed_off, len(found), 100 * row["spurious_occupied_fraction"]))
             why = []
             if row["matched_detectable"] < row["detectable"]:
                 why.append("missed %d" % (row["detectable"] - row["matched_detectable"]))

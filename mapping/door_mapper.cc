@@ -608,7 +608,8 @@ std::vector<Door> DoorMapper::ExtractDoors() const {
     if (near_other) continue;
     Door d;
     d.hinge = hinge;
-    if (ClosedScore(hinge, h_lo, longest) >= ClosedScore(hinge, h_hi, longest)) {
+    const double s_lo = ClosedScore(hinge, h_lo, longest), s_hi = ClosedScore(hinge, h_hi, longest);
+    if (s_lo >= s_hi) {
       d.closed_heading_rad = h_lo;  // opens counter-clockwise
       d.opening_min_rad = 0.0;
       d.opening_max_rad = span;
@@ -616,6 +617,27 @@ std::vector<Door> DoorMapper::ExtractDoors() const {
       d.closed_heading_rad = h_hi;  // opens clockwise
       d.opening_min_rad = -span;
       d.opening_max_rad = 0.0;
+    }
+    // A door never seen closed: neither extreme lines up with the wall, a
+    // heading beyond one of them does (within the rotation bound). That is
+    // the closed heading, and the observed range starts past it.
+    double best = std::max(s_lo, s_hi) + options_.closed_score_margin;
+    for (double a = options_.min_angle_diff_rad / 2; a + span <= options_.max_rotation_rad; a += 0.02) {
+      const double beyond_lo = NormalizeAngle(ref + lo - a), beyond_hi = NormalizeAngle(ref + hi + a);
+      const double score_lo = ClosedScore(hinge, beyond_lo, longest);
+      const double score_hi = ClosedScore(hinge, beyond_hi, longest);
+      if (score_lo > best) {
+        best = score_lo;
+        d.closed_heading_rad = beyond_lo;
+        d.opening_min_rad = a;
+        d.opening_max_rad = a + span;
+      }
+      if (score_hi > best) {
+        best = score_hi;
+        d.closed_heading_rad = beyond_hi;
+        d.opening_min_rad = -(a + span);
+        d.opening_max_rad = -a;
+      }
     }
     // The length: per open angle seen often enough (min_length_observations
     // leaf views), the upper quartile of the far ends' distances (the

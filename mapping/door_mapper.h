@@ -117,6 +117,10 @@ struct MapperOptions {
   // before that cell was first seen free is dynamic too (no trace, and a
   // door's first angle gives dynamic points rather than static ones).
   bool two_pass = true;
+  // A heading beyond the observed range becomes the closed one when it lines
+  // up with the wall this much better than either extreme (occupied cells
+  // counted behind the hinge and past the free end, DoorMapper::ClosedScore).
+  double closed_score_margin = 4.0;
   // Registration error to mimic: Gaussian noise added to every pose.
   double pose_noise_xy_m = 0.0;
   double pose_noise_theta_rad = 0.0;

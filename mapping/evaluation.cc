@@ -63,6 +63,7 @@ MappingEvaluation Evaluate(const DoorMap& dm, const Scenario& s, const Occupancy
       row.range_error_rad =
           0.5 * std::min(std::abs(AngleDiff(t_lo, f_lo)) + std::abs(AngleDiff(t_hi, f_hi)),
                          std::abs(AngleDiff(t_lo, f_hi)) + std::abs(AngleDiff(t_hi, f_lo)));
+      row.closed_heading_error_rad = std::abs(AngleDiff(f.closed_heading_rad, t.closed_heading_rad));
       e.hinge_error_m += row.hinge_error_m;
       e.length_error_m += row.length_error_m;
       e.range_error_rad += row.range_error_rad;

@@ -19,6 +19,7 @@ struct DoorRow {
   double seen_min_rad = 0.0, seen_max_rad = 0.0;  // the angles seen (when any)
   std::string found;        // the matching found door, or empty
   double hinge_error_m = 0.0, length_error_m = 0.0, range_error_rad = 0.0;
+  double closed_heading_error_rad = 0.0;
 };
 
 struct MappingEvaluation {

@@ -137,6 +137,8 @@ TEST_P(MappingWorldTest, EveryDetectableDoorMatchedNoFalseDoorErrorsWithinFiveCe
     EXPECT_LE(row.hinge_error_m, 0.05) << row.id;
     EXPECT_LE(row.length_error_m, 0.05) << row.id;
     EXPECT_LE(row.range_error_rad, 0.1) << row.id;
+    // Doors seen only open (d3, d6) too: the closed heading is where the wall lines up.
+    EXPECT_LE(row.closed_heading_error_rad, 0.1) << row.id;
   }
   EXPECT_LE(w.eval.spurious_occupied_fraction, GetParam().noise ? 0.06 : 0.01);
 }
