@@ -85,6 +85,9 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
     map_T_laser.theta = NormalizeAngle(map_T_laser.theta + options_.pose_noise_theta_rad * n(rng_));
   }
   const int scan_index = stats_.scans++;
+  // Registration (second pass): the pose refined against where the first
+  // pass's returns piled up.
+  if (second_pass_ && !reference_hits_.empty()) map_T_laser = Register(map_T_laser, scan);
   const Vec2 origin = map_T_laser.translation();
   std::vector<Vec2> dynamic;
   std::vector<int> went_low;
@@ -176,7 +179,56 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
   }
 }
 
+Pose2 DoorMapper::Register(const Pose2& guess, const LaserScan& scan) const {
+  // Correlative search (Olson 2009, without the multi-resolution part) over
+  // a small window: the score of a pose is the sum over its end points of
+  // log(1 + the first pass's hits) in the cells they mark. With noisy poses
+  // the first pass's hits pile up around each surface, most at its middle.
+  // Only a clear gain over the guess moves it.
+  const int n = scan.size();
+  const int stride = std::max(1, n / std::max(1, options_.match_beams));
+  std::vector<Vec2> pts;
+  for (int b = 0; b < n; b += stride) {
+    if (!scan.IsValid(b) || scan.IsMaxRange(b) || scan.ranges_m[b] > options_.max_mark_range_m) continue;
+    const double r = scan.ranges_m[b] + options_.mark_depth_m, a = scan.BeamAngle(b);
+    pts.emplace_back(r * std::cos(a), r * std::sin(a));
+  }
+  if (pts.size() < 10) return guess;
+  auto score = [&](const Pose2& p) {
+    const double c = std::cos(p.theta), sn = std::sin(p.theta);
+    double sum = 0.0;
+    for (const Vec2& q : pts) {
+      const CellIndex cell = grid_.WorldToCell(Vec2(p.x + c * q.x() - sn * q.y(), p.y + sn * q.x() + c * q.y()));
+      if (grid_.InBounds(cell)) sum += reference_hits_[grid_.Index(cell)];
+    }
+    return sum;
+  };
+  const double base = score(guess);
+  double best = base + options_.match_min_gain * pts.size();
+  Pose2 best_pose = guess;
+  const int nxy = static_cast<int>(std::round(options_.match_window_m / options_.match_step_m));
+  const int nth = static_cast<int>(std::round(options_.match_window_rad / options_.match_step_rad));
+  for (int it = -nth; it <= nth; ++it) {
+    for (int ix = -nxy; ix <= nxy; ++ix) {
+      for (int iy = -nxy; iy <= nxy; ++iy) {
+        const Pose2 p(guess.x + ix * options_.match_step_m, guess.y + iy * options_.match_step_m,
+                      NormalizeAngle(guess.theta + it * options_.match_step_rad));
+        const double v = score(p);
+        if (v > best) {
+          best = v;
+          best_pose = p;
+        }
+      }
+    }
+  }
+  return best_pose;
+}
+
 void DoorMapper::StartSecondPass() {
+  if (options_.match_window_m > 0 || options_.match_window_rad > 0) {
+    reference_hits_.resize(hits_.size());
+    for (size_t i = 0; i < hits_.size(); ++i) reference_hits_[i] = std::log1p(static_cast<float>(hits_[i]));
+  }
   for (uint8_t& f : flags_) f &= kTransient;  // (crossing is learnt again)
   std::fill(sum_x_.begin(), sum_x_.end(), 0.0f);
   std::fill(sum_y_.begin(), sum_y_.end(), 0.0f);

@@ -121,6 +121,17 @@ struct MapperOptions {
   // up with the wall this much better than either extreme (occupied cells
   // counted behind the hinge and past the free end, DoorMapper::ClosedScore).
   double closed_score_margin = 4.0;
+  // Beyond the paper, in the second pass (MapAll): every pose is refined by
+  // matching its scan to where the first pass's returns piled up (a
+  // correlative search over +-window in steps), as a mapper does whose poses
+  // carry registration error. The refined pose must beat the given one by
+  // match_min_gain per beam used (match_beams of them). 0 windows turn it off.
+  double match_window_m = 0.04;
+  double match_step_m = 0.02;
+  double match_window_rad = 0.0175;
+  double match_step_rad = 0.0044;
+  int match_beams = 60;
+  double match_min_gain = 0.5;
   // Registration error to mimic: Gaussian noise added to every pose.
   double pose_noise_xy_m = 0.0;
   double pose_noise_theta_rad = 0.0;
@@ -186,6 +197,7 @@ class DoorMapper {
   double ClosedScore(const Vec2& hinge, double heading, double length) const;
   bool IsWallPiece(const Vec2& hinge_end, const Vec2& far_end) const;
   bool LiesOnWall(const LeafCandidate& c) const;
+  Pose2 Register(const Pose2& guess, const LaserScan& scan) const;
 
   MapperOptions options_;
   LineExtractor extractor_;
@@ -198,6 +210,7 @@ class DoorMapper {
   std::vector<LeafCandidate> wall_segments_;  // longer edges (walls; closed flush doors)
   std::vector<std::pair<Vec2, int>> freed_;  // point, scan
   bool second_pass_ = false;
+  std::vector<float> reference_hits_;  // log(1 + first pass's hits), for Register
   std::mt19937_64 rng_;
   MapperStats stats_;
 };

@@ -110,7 +110,7 @@ TEST(DoorMapperTest, StaticWorldWithAWalkingPersonMapsCleanlyAndHasNoDoors) {
 // The targets on both shipped mapping worlds, with and without pose
 // noise: every detectable door matched, no false door, hinge and length
 // within 5 cm; spurious occupied cells at most 1 % without noise. With 2 cm /
-// 0.5 deg of noise on every pose the spurious fraction is 3-5 % (the README
+// 0.5 deg of noise on every pose the spurious fraction is 1.4-1.6 % (the README
 // says so); the bound here only guards against it getting worse.
 struct WorldCase {
   const char* scenario;
@@ -140,7 +140,7 @@ TEST_P(MappingWorldTest, EveryDetectableDoorMatchedNoFalseDoorErrorsWithinFiveCe
     // Doors seen only open (d3, d6) too: the closed heading is where the wall lines up.
     EXPECT_LE(row.closed_heading_error_rad, 0.1) << row.id;
   }
-  EXPECT_LE(w.eval.spurious_occupied_fraction, GetParam().noise ? 0.06 : 0.01);
+  EXPECT_LE(w.eval.spurious_occupied_fraction, GetParam().noise ? 0.03 : 0.01);
 }
 
 INSTANTIATE_TEST_SUITE_P(Worlds, MappingWorldTest,
