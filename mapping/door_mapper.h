@@ -27,8 +27,8 @@ struct MapperOptions {
   // behind it; the cell behind the face is the surface's own.
   double mark_depth_m = 0.025;
   // Returns from farther than this clear up to it and mark nothing: a small
-  // heading error moves far end points by more than a cell (0.5 deg is 9 cm
-  // at 10 m), which would thicken walls seen at grazing angles.
+  // heading error moves far end points by about a cell or more (0.5 deg is
+  // 4 cm at 5 m, 9 cm at 10 m), which thickens walls seen at grazing angles.
   double max_mark_range_m = 5.0;
   // The finished grid drops cells that no beam ever crossed and whose hits
   // number less than this fraction of a neighbour's (stray end points behind
