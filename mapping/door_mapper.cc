@@ -527,11 +527,13 @@ std::vector<Door> DoorMapper::ExtractDoors() const {
   // Each observation explains one door at most: a door takes the
   // observations of its angles, and later (weaker) hinges do not see them.
   std::vector<bool> explained(obs.size(), false);
+  auto near_door = [&](const Vec2& p) {
+    return std::any_of(doors.begin(), doors.end(),
+                       [&](const Door& d) { return (d.hinge - p).norm() < options_.min_door_separation_m; });
+  };
   for (const Cluster& cluster : clusters) {
     const Vec2 h0 = cluster.centre();
-    bool taken = false;
-    for (const Door& d : doors) taken = taken || (d.hinge - h0).norm() < options_.min_door_separation_m;
-    if (taken) continue;
+    if (near_door(h0)) continue;
     // Every observation at this hinge, grouped into angles.
     std::vector<AtHinge> at;
     for (size_t k = 0; k < obs.size(); ++k) {
@@ -549,8 +551,6 @@ std::vector<Door> DoorMapper::ExtractDoors() const {
       const double lw = (w.b - w.a).norm();
       const Vec2 uw = (w.b - w.a) / lw;
       const double t = (h0 - w.a).dot(uw);
-      // (The hinge may lie a little past the edge's end: an open leaf hides
-      // the wall right at its hinge.)
       if (t < 0 || t > lw || std::abs(Cross(uw, h0 - w.a)) > options_.flush_tolerance_m) continue;
       if (lw - t >= options_.leaf_min_m) at.push_back({std::atan2(uw.y(), uw.x()), -1.0, w.scan, false, -1 - int(k)});
       if (t >= options_.leaf_min_m) at.push_back({std::atan2(-uw.y(), -uw.x()), -1.0, w.scan, false, -1 - int(k)});
@@ -595,11 +595,9 @@ std::vector<Door> DoorMapper::ExtractDoors() const {
     // rotation bound.
     std::sort(modes.begin(), modes.end(),
               [](const Mode& a, const Mode& b) { return a.members.size() > b.members.size(); });
-    std::stable_partition(modes.begin(), modes.end(), [&](const Mode& m) {
-      return m.dynamic == std::max_element(modes.begin(), modes.end(), [](const Mode& a, const Mode& b) {
-                            return a.dynamic < b.dynamic;
-                          })->dynamic;
-    });
+    int most_dynamic = 0;
+    for (const Mode& m : modes) most_dynamic = std::max(most_dynamic, m.dynamic);
+    std::stable_partition(modes.begin(), modes.end(), [&](const Mode& m) { return m.dynamic == most_dynamic; });
     if (modes.front().dynamic < options_.min_dynamic_observations) continue;
     const double ref = modes.front().heading;
     std::vector<const Mode*> taken_modes;
@@ -655,9 +653,7 @@ std::vector<Door> DoorMapper::ExtractDoors() const {
     longest = std::clamp(longest, options_.leaf_min_m, options_.leaf_max_m);
     // Which extreme is closed: the one that lines up with the wall.
     const double h_lo = NormalizeAngle(ref + lo), h_hi = NormalizeAngle(ref + hi);
-    bool near_other = false;
-    for (const Door& other : doors) near_other = near_other || (other.hinge - hinge).norm() < options_.min_door_separation_m;
-    if (near_other) continue;
+    if (near_door(hinge)) continue;
     Door d;
     d.hinge = hinge;
     const double s_lo = ClosedScore(hinge, h_lo, longest), s_hi = ClosedScore(hinge, h_hi, longest);

@@ -132,7 +132,9 @@ TEST_P(MappingWorldTest, EveryDetectableDoorMatchedNoFalseDoorErrorsWithinFiveCe
   EXPECT_EQ(w.eval.missed, 0);
   EXPECT_EQ(w.eval.false_doors, 0);
   for (const DoorRow& row : w.eval.doors) {
-    if (row.detectable) EXPECT_FALSE(row.found.empty()) << row.id;
+    if (row.detectable) {
+      EXPECT_FALSE(row.found.empty()) << row.id;
+    }
     if (row.found.empty()) continue;
     EXPECT_LE(row.hinge_error_m, 0.05) << row.id;
     EXPECT_LE(row.length_error_m, 0.05) << row.id;
@@ -174,7 +176,9 @@ TEST(DoorMapperTest, DetectableMeansTheScansShowTheLeafAtTwoAngles) {
   ASSERT_EQ(w.eval.doors.size(), 7u);
   for (const DoorRow& row : w.eval.doors) {
     EXPECT_EQ(row.detectable, row.id != "o7") << row.id;
-    if (row.id == "o7") EXPECT_LT(row.seen_max_rad - row.seen_min_rad, 0.35);
+    if (row.id == "o7") {
+      EXPECT_LT(row.seen_max_rad - row.seen_min_rad, 0.35);
+    }
   }
 }
 
