@@ -361,9 +361,7 @@ nlohmann::json Mapping(const ExperimentArgs& /*args*/, const fs::path& dir, std:
       o.pose_noise_theta_rad = 0.0087;
     }
     mapping::DoorMapper m(truth.grid.MinCorner(), truth.grid.MaxCorner(), o);
-    m.MapAll(
-        log.size(), [&](size_t i) { return log[i].truth->pose * log[i].robot_T_laser; },
-        [&](size_t i) -> const LaserScan& { return log[i].scan; });
+    m.MapAll(log);
     const DoorMap dm = m.Finish();
     const mapping::MappingEvaluation ev = mapping::Evaluate(dm, s, truth.grid, log, o.min_angle_diff_rad);
     const int detectable = ev.detectable_doors, matched = ev.matched, false_doors = ev.false_doors;

@@ -70,12 +70,9 @@ int RunMap(const MapArgs& args) {
     log = ReadCarmenLog(args.log, co).records;
   }
   if (log.empty()) throw InputError(args.log + ": no scans");
-  // Poses: the truth when the log has it, else the odometry (CARMEN's
-  // corrected logs carry corrected poses there).
-  auto pose_of = [](const LogRecord& r) { return (r.truth ? r.truth->pose : r.odom) * r.robot_T_laser; };
   Vec2 lo(1e9, 1e9), hi(-1e9, -1e9);
   for (const LogRecord& r : log) {
-    const Pose2 p = pose_of(r);
+    const Pose2 p = mapping::LaserPose(r);
     for (int i = 0; i < r.scan.size(); i += 4) {
       if (!r.scan.IsValid(i)) continue;
       const Vec2 e = r.scan.Endpoint(i, p);
@@ -102,14 +99,11 @@ int RunMap(const MapArgs& args) {
   }
   mapping::DoorMapper mapper(min_corner, max_corner, o);
   const bool tty = isatty(2);
-  mapper.MapAll(
-      log.size(), [&](size_t i) { return pose_of(log[i]); },
-      [&](size_t i) -> const LaserScan& { return log[i].scan; },
-      [&](size_t done, size_t total) {
-        if (!tty) return;
-        std::fprintf(stderr, "\rmapping: %zu / %zu scans", done, total);
-        if (done == total) std::fprintf(stderr, "\n");
-      });
+  mapper.MapAll(log, [&](size_t done, size_t total) {
+    if (!tty) return;
+    std::fprintf(stderr, "\rmapping: %zu / %zu scans", done, total);
+    if (done == total) std::fprintf(stderr, "\n");
+  });
   DoorMap dm = mapper.Finish();
   const std::filesystem::path out(args.out);
   if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());

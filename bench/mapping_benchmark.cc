@@ -15,17 +15,30 @@
 namespace doornav::mapping {
 namespace {
 
-void BM_MapperAddScan541(benchmark::State& state) {
-  const Scenario s =
-      LoadScenario(std::string(DOORNAV_SOURCE_DIR) + "/maps/corridor-mapping.scenario.json");
-  const RosMap map = LoadRosMap(s.map_file);
+// The corridor-mapping run, simulated once, and its map.
+struct CorridorRun {
+  RosMap map;
   std::vector<LogRecord> log;
-  sim::RunScenario(s, map.grid, s.seed, [&](const LogRecord& r) { log.push_back(r); });
+};
+
+const CorridorRun& Corridor() {
+  static const CorridorRun run = [] {
+    const Scenario s =
+        LoadScenario(std::string(DOORNAV_SOURCE_DIR) + "/maps/corridor-mapping.scenario.json");
+    CorridorRun r{LoadRosMap(s.map_file), {}};
+    sim::RunScenario(s, r.map.grid, s.seed, [&](const LogRecord& rec) { r.log.push_back(rec); });
+    return r;
+  }();
+  return run;
+}
+
+void BM_MapperAddScan541(benchmark::State& state) {
+  const auto& [map, log] = Corridor();
   DoorMapper mapper(map.grid.MinCorner(), map.grid.MaxCorner());
   size_t i = 0;
   for (auto _ : state) {
     const LogRecord& r = log[i];
-    mapper.AddScan(r.truth->pose * r.robot_T_laser, r.scan);
+    mapper.AddScan(LaserPose(r), r.scan);
     if (++i == log.size()) i = 0;
   }
   state.counters["scans_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
@@ -34,17 +47,11 @@ void BM_MapperAddScan541(benchmark::State& state) {
 BENCHMARK(BM_MapperAddScan541)->Unit(benchmark::kMicrosecond);
 
 void BM_MapWholeLog(benchmark::State& state) {
-  const Scenario s =
-      LoadScenario(std::string(DOORNAV_SOURCE_DIR) + "/maps/corridor-mapping.scenario.json");
-  const RosMap map = LoadRosMap(s.map_file);
-  std::vector<LogRecord> log;
-  sim::RunScenario(s, map.grid, s.seed, [&](const LogRecord& r) { log.push_back(r); });
+  const auto& [map, log] = Corridor();
   size_t doors = 0;
   for (auto _ : state) {
     DoorMapper mapper(map.grid.MinCorner(), map.grid.MaxCorner());
-    mapper.MapAll(
-        log.size(), [&](size_t i) { return log[i].truth->pose * log[i].robot_T_laser; },
-        [&](size_t i) -> const LaserScan& { return log[i].scan; });
+    mapper.MapAll(log);
     doors = mapper.Finish().doors.size();
     benchmark::DoNotOptimize(doors);
   }

@@ -241,14 +241,12 @@ void DoorMapper::StartSecondPass() {
   second_pass_ = true;
 }
 
-void DoorMapper::MapAll(size_t n, const std::function<Pose2(size_t)>& pose,
-                        const std::function<const LaserScan&(size_t)>& scan,
-                        const std::function<void(size_t, size_t)>& progress) {
-  const int passes = options_.two_pass ? 2 : 1;
-  for (int pass = 0; pass < passes; ++pass) {
+void DoorMapper::MapAll(const std::vector<LogRecord>& log, const std::function<void(size_t, size_t)>& progress) {
+  const size_t passes = options_.two_pass ? 2 : 1, n = log.size();
+  for (size_t pass = 0; pass < passes; ++pass) {
     if (pass == 1) StartSecondPass();
     for (size_t i = 0; i < n; ++i) {
-      AddScan(pose(i), scan(i));
+      AddScan(LaserPose(log[i]), log[i].scan);
       const size_t done = pass * n + i + 1;
       if (progress && (done % 100 == 0 || done == passes * n)) progress(done, passes * n);
     }

@@ -11,6 +11,7 @@
 #include "core/line_extraction.h"
 #include "core/occupancy_grid.h"
 #include "core/pose2.h"
+#include "core/run_log.h"
 
 namespace doornav::mapping {
 
@@ -152,6 +153,11 @@ struct MapperStats {
   int leaf_candidates = 0;
 };
 
+// Where a log record's scan was taken: the truth's pose when the record has
+// one, else its odometry (CARMEN's corrected logs carry corrected poses
+// there), times the laser mount.
+inline Pose2 LaserPose(const LogRecord& r) { return (r.truth ? r.truth->pose : r.odom) * r.robot_T_laser; }
+
 // Occupancy-grid mapping with known poses that detects doors (Sec. III):
 // transient and seen-occupied cell attributes classify measurements as
 // dynamic; dynamic points are clustered (Eq. 1), fitted with lines (Eq. 2)
@@ -166,11 +172,9 @@ class DoorMapper {
   // Integrates one scan taken from map_T_laser.
   void AddScan(const Pose2& map_T_laser, const LaserScan& scan);
 
-  // Integrates a whole log: scan(i) taken from pose(i), i < n; two passes
+  // Integrates a whole log, each scan from LaserPose(record); two passes
   // when options.two_pass. progress(done, total) is called every 100 scans.
-  void MapAll(size_t n, const std::function<Pose2(size_t)>& pose,
-              const std::function<const LaserScan&(size_t)>& scan,
-              const std::function<void(size_t, size_t)>& progress = {});
+  void MapAll(const std::vector<LogRecord>& log, const std::function<void(size_t, size_t)>& progress = {});
 
   // Starts the second pass over the same scans (MapAll calls it): the grid,
   // candidates and statistics restart, the transient cells and the scans'
@@ -185,8 +189,6 @@ class DoorMapper {
 
   const OccupancyGrid& grid() const { return grid_; }
   const std::vector<LeafCandidate>& candidates() const { return candidates_; }
-  const std::vector<LeafCandidate>& scan_segments() const { return scan_segments_; }
-  const std::vector<uint16_t>& hits() const { return hits_; }
   const MapperStats& stats() const { return stats_; }
   const MapperOptions& options() const { return options_; }
 

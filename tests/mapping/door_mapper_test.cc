@@ -28,9 +28,7 @@ std::vector<LogRecord> Simulate(const Scenario& s, const OccupancyGrid& grid) {
 DoorMapper MapLog(const std::vector<LogRecord>& log, const OccupancyGrid& truth,
                   const MapperOptions& o = {}) {
   DoorMapper m(truth.MinCorner(), truth.MaxCorner(), o);
-  m.MapAll(
-      log.size(), [&](size_t i) { return log[i].truth->pose * log[i].robot_T_laser; },
-      [&](size_t i) -> const LaserScan& { return log[i].scan; });
+  m.MapAll(log);
   return m;
 }
 
