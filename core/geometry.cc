@@ -4,11 +4,6 @@
 #include <cmath>
 
 namespace doornav {
-namespace {
-
-double Cross(const Vec2& u, const Vec2& v) { return u.x() * v.y() - u.y() * v.x(); }
-
-}  // namespace
 
 Vec2 ClosestPointOnSegment(const Vec2& p, const Segment& s) {
   const Vec2 d = s.b - s.a;

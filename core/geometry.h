@@ -16,6 +16,9 @@ struct Segment {
   double Heading() const { return std::atan2(b.y() - a.y(), b.x() - a.x()); }
 };
 
+// The z component of u x v: positive when v lies counter-clockwise of u.
+inline double Cross(const Vec2& u, const Vec2& v) { return u.x() * v.y() - u.y() * v.x(); }
+
 // Euclidean distance of p to the closed segment s.
 double PointSegmentDistance(const Vec2& p, const Segment& s);
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "core/geometry.h"
 
@@ -16,6 +18,15 @@ DoorParticleFilter::DoorParticleFilter(const OccupancyGrid& static_grid, std::ve
       options_(options),
       extractor_(options.lines) {
   BuildDoorGrid();
+  {
+    const LikelihoodFieldOptions& fo = mcl.field;
+    const double floor = std::exp(field().LogLikelihoodOfDistance(1e9));
+    door_term_.resize(kDoorTermSteps + 1);
+    for (int i = 0; i <= kDoorTermSteps; ++i) {
+      const double u = kDoorTermMax * i / kDoorTermSteps;
+      door_term_[i] = static_cast<float>(std::log(fo.z_hit * std::exp(-u) + floor));
+    }
+  }
   door_estimates_.resize(doors_.size());
   ref_angle_.assign(doors_.size(), 0.0);
   ref_dir_.resize(doors_.size());
@@ -27,6 +38,8 @@ DoorParticleFilter::DoorParticleFilter(const OccupancyGrid& static_grid, std::ve
   var_.reserve(cap * doors_.size());
   next_mean_.reserve(cap * doors_.size());
   next_var_.reserve(cap * doors_.size());
+  dir_.reserve(cap * doors_.size());
+  next_dir_.reserve(cap * doors_.size());
   observed_.reserve(cap * doors_.size());
 }
 
@@ -90,6 +103,10 @@ void DoorParticleFilter::BuildDoorGrid() {
       }
     }
   }
+  door_cell_listed_.assign(door_cell_start_.size() - 1, 0);
+  for (size_t cell = 0; cell < door_cell_listed_.size(); ++cell) {
+    door_cell_listed_[cell] = door_cell_start_[cell] != door_cell_start_[cell + 1];
+  }
 }
 
 void DoorParticleFilter::SetPrior(int particle) {
@@ -99,12 +116,14 @@ void DoorParticleFilter::SetPrior(int particle) {
     const double std = options_.initial_std_fraction * span;
     mean_[Row(particle) + k] = 0.5 * (d.opening_min_rad + d.opening_max_rad);
     var_[Row(particle) + k] = std * std;
+    dir_[Row(particle) + k] = LeafDirection(k, mean_[Row(particle) + k]);
   }
 }
 
 void DoorParticleFilter::OnInit(int n) {
   mean_.resize(static_cast<size_t>(n) * doors_.size());
   var_.resize(mean_.size());
+  dir_.resize(mean_.size());
   observed_.assign(mean_.size(), 0);
   for (int i = 0; i < n; ++i) SetPrior(i);
   ComputeDoorEstimates();
@@ -115,6 +134,8 @@ void DoorParticleFilter::OnPredict(double dt_s) {
   // variance never grows past the initial belief's.
   const double q = options_.sigma_d_rad * options_.sigma_d_rad * std::max(0.0, dt_s);
   const int n = size();
+  cos_theta_.resize(n);
+  sin_theta_.resize(n);
   for (int k = 0; k < num_doors(); ++k) {
     const double span = doors_[k].opening_max_rad - doors_[k].opening_min_rad;
     const double cap = std::pow(options_.initial_std_fraction * span, 2);
@@ -126,6 +147,22 @@ void DoorParticleFilter::OnPredict(double dt_s) {
 }
 
 namespace {
+
+// ln(1 + x) for x >= 0 in float, without libm: the exponent of 1 + x, and the
+// mantissa m in [1, 2) by ln m = 2 atanh((m - 1) / (m + 1)) to the t^7 term
+// (absolute error < 2e-5).
+inline float FastLog1p(float x) {
+  const float y = 1.0f + x;
+  uint32_t bits;
+  std::memcpy(&bits, &y, sizeof bits);
+  const int e = static_cast<int>(bits >> 23) - 127;
+  bits = (bits & 0x007fffffu) | 0x3f800000u;
+  float m;
+  std::memcpy(&m, &bits, sizeof m);
+  const float t = (m - 1.0f) / (m + 1.0f), t2 = t * t;
+  return static_cast<float>(e) * 0.69314718f +
+         2.0f * t * (1.0f + t2 * (1.0f / 3.0f + t2 * (0.2f + t2 * (1.0f / 7.0f))));
+}
 
 // Distance from a point (v = point - hinge) to door d's leaf centre line with
 // direction u, and its derivative with respect to the opening angle: zero
@@ -173,65 +210,71 @@ void DoorParticleFilter::AccumulateLogLikelihood(int begin, int end, double* log
   const double sigma2 = options().field.sigma_hit_m * options().field.sigma_hit_m;
   const LikelihoodField& f = field();
   const double near_max = f.LogLikelihoodOfDistance(0.0) - options_.skip_door_below_max;
-  // The door term's model, LikelihoodField::LogLikelihoodOfDistance, inlined
-  // in float: exp and log in single precision are several times faster.
-  const float z_hit = static_cast<float>(options().field.z_hit);
-  const float z_rand_floor = static_cast<float>(std::exp(f.LogLikelihoodOfDistance(1e9)));
+  const double inv_sigma2 = 1.0 / sigma2;
   const double half_thick = 0.5 * options_.leaf_thickness_m;
-  // Per-thread cache of each door's leaf direction for the current particle.
-  thread_local std::vector<int> stamp;
-  thread_local std::vector<Vec2> dir;
-  stamp.assign(doors_.size(), -1);
-  dir.resize(doors_.size());
+  // Per beam of the current particle: its endpoint and static term, and the
+  // beams that may have a door term (listed without branching, so this first
+  // pass runs as MCL's loop does; the door pass then sees only its beams).
+  thread_local std::vector<double> end_x, end_y, end_static;
+  thread_local std::vector<int> door_beams, beam_cell;
+  end_x.resize(nb);
+  end_y.resize(nb);
+  end_static.resize(nb);
+  door_beams.resize(nb);
+  beam_cell.resize(nb);
   for (int i = begin; i < end; ++i) {
     const double c = std::cos(p_.theta[i]), s = std::sin(p_.theta[i]);
+    cos_theta_[i] = c;
+    sin_theta_[i] = s;
     const double px = p_.x[i], py = p_.y[i];
     const size_t row = Row(i);
     double sum = 0.0;
+    int n_door = 0;
     for (size_t b = 0; b < nb; ++b) {
       const double ex = px + c * pts[b].x() - s * pts[b].y();
       const double ey = py + s * pts[b].x() + c * pts[b].y();
-      int ix, iy;
-      if (!f.Locate(ex, ey, &ix, &iy)) {
-        sum += f.log_p_outside();
-        continue;
-      }
-      double best = f.LogLikelihoodAt(ix, iy);
-      const size_t cell = static_cast<size_t>(iy >> kDoorGridShift) * door_grid_w_ +
-                          static_cast<size_t>(ix >> kDoorGridShift);
-      const int j0 = door_cell_start_[cell], j1 = door_cell_start_[cell + 1];
+      int ix = 0, iy = 0;
+      const bool inside = f.Locate(ex, ey, &ix, &iy);
+      const double best = inside ? f.LogLikelihoodAt(ix, iy) : f.log_p_outside();
+      const int cell = (iy >> kDoorGridShift) * door_grid_w_ + (ix >> kDoorGridShift);
+      sum += best;
+      end_x[b] = ex;
+      end_y[b] = ey;
+      end_static[b] = best;
+      beam_cell[b] = cell;
       // A door term is at most log(z_hit + z_rand / z_max), the static term's
       // maximum: an endpoint that already lies on a wall (within ~3 cm) is not
       // explained noticeably better by a leaf, and most cells have no door.
-      if (j0 == j1 || best >= near_max) {
-        sum += best;
-        continue;
-      }
-      for (int j = j0; j < j1; ++j) {
+      door_beams[n_door] = static_cast<int>(b);
+      n_door += inside & door_cell_listed_[cell] & (best < near_max);
+    }
+    for (int m = 0; m < n_door; ++m) {
+      const int b = door_beams[m];
+      const double ex = end_x[b], ey = end_y[b];
+      const int cell = beam_cell[b];
+      // The best door's argument of the tabulated door term (DoorTerm).
+      float u_best = kDoorTermMax;
+      for (int j = door_cell_start_[cell]; j < door_cell_start_[cell + 1]; ++j) {
         const int k = door_cell_doors_[j];
         const Door& d = doors_[k];
-        if (stamp[k] != i) {
-          stamp[k] = i;
-          dir[k] = RotateDirection(k, mean_[row + k]);
-        }
         // Eqs. (5)-(6): distance of the endpoint to the leaf at the mean
         // angle, the angle marginalised to first order:
         // variance sigma_hit^2 + (d dist / d a)^2 var(a).
         double dd;
-        double dist = LeafLineDistance(d, dir[k], ex - d.hinge.x(), ey - d.hinge.y(), &dd);
+        double dist = LeafLineDistance(d, dir_[row + k], ex - d.hinge.x(), ey - d.hinge.y(), &dd);
         dist = std::max(0.0, dist - half_thick);
-        const double var = sigma2 + dd * dd * var_[row + k];
+        const double x = dd * dd * var_[row + k] * inv_sigma2;
+        const double q = dist * dist * inv_sigma2 / (2.0 * (1.0 + x));
         // Beyond 3 sigma the door term is no better than the uniform floor,
-        // which the static term already matches: skip the exp and log.
-        if (dist * dist > 9.0 * var) continue;
-        const float hit = z_hit * std::sqrt(static_cast<float>(sigma2 / var)) *
-                          std::exp(static_cast<float>(-dist * dist / (2.0 * var)));
-        // Maximum-likelihood association between the static map and each
-        // door: the hinge is both a grid cell and a leaf end, and taking the
-        // better of the two counts it once.
-        best = std::max(best, static_cast<double>(std::log(hit + z_rand_floor)));
+        // which the static term already matches.
+        const float u = static_cast<float>(q) + 0.5f * FastLog1p(static_cast<float>(x));
+        u_best = q > 4.5 ? u_best : std::min(u_best, u);
       }
-      sum += best;
+      // Maximum-likelihood association between the static map and each
+      // door: the hinge is both a grid cell and a leaf end, and taking the
+      // better of the two counts it once.
+      const double gain = std::max(0.0, static_cast<double>(DoorTerm(u_best)) - end_static[b]);
+      sum += u_best < kDoorTermMax ? gain : 0.0;
     }
     log_lik[i] += sum;
   }
@@ -252,6 +295,17 @@ Vec2 DoorParticleFilter::RotateDirection(int k, double angle) const {
   const double sd = delta * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 / 5040.0)));
   const Vec2& r = ref_dir_[k];
   return {r.x() * cd - r.y() * sd, r.x() * sd + r.y() * cd};
+}
+
+void DoorParticleFilter::SetSegmentGeometry() {
+  segment_geometry_.resize(segments_.size());
+  for (size_t i = 0; i < segments_.size(); ++i) {
+    const Vec2 v = segments_[i].b - segments_[i].a;
+    SegmentGeometry& g = segment_geometry_[i];
+    g.length = v.norm();
+    g.u = g.length > 0.0 ? Vec2(v / g.length) : Vec2(1.0, 0.0);
+    g.heading = std::atan2(v.y(), v.x());
+  }
 }
 
 void DoorParticleFilter::BuildSegmentHash() {
@@ -312,6 +366,9 @@ struct LaserFrame {
   double c, s;
   explicit LaserFrame(const Pose2& map_T_laser)
       : pose(map_T_laser), c(std::cos(map_T_laser.theta)), s(std::sin(map_T_laser.theta)) {}
+  // With the rotation's cos and sin already known.
+  LaserFrame(const Pose2& map_T_laser, double cos_theta, double sin_theta)
+      : pose(map_T_laser), c(cos_theta), s(sin_theta) {}
   Vec2 ToLaser(const Vec2& p) const {
     const double dx = p.x() - pose.x, dy = p.y() - pose.y;
     return {c * dx + s * dy, -s * dx + c * dy};
@@ -358,45 +415,46 @@ bool DoorParticleFilter::ObserveDoorFrom(int k, const Frame& frame, double prior
   return MatchDoor(k, frame, prior, ends.data(), n_ends, bodies.data(), n_bodies, angle);
 }
 
+double DoorParticleFilter::OpeningOf(int k, double map_heading_rad) const {
+  // Wrapped to within pi of the range's middle.
+  const Door& d = doors_[k];
+  const double mid = 0.5 * (d.opening_min_rad + d.opening_max_rad);
+  const double a = map_heading_rad - d.closed_heading_rad - mid;
+  return mid + a - 2.0 * M_PI * std::floor((a + M_PI) / (2.0 * M_PI));
+}
+
 template <typename Frame>
 bool DoorParticleFilter::MatchDoor(int k, const Frame& frame, double prior, const int* ends,
                                    int n_ends, const int* bodies, int n_bodies,
                                    double* angle) const {
+  // Segment lengths and headings are the scan's (SetSegments): only the hinge
+  // moves into each particle's laser frame, and a segment's opening angle is
+  // the particle's laser heading plus the segment's.
   const Door& d = doors_[k];
-  const Pose2& map_T_laser = frame.pose;
+  const double theta = frame.pose.theta;
   const Vec2 h = frame.ToLaser(d.hinge);  // the hinge in the laser frame
   const double lo = d.opening_min_rad - options_.range_margin_rad;
   const double hi = d.opening_max_rad + options_.range_margin_rad;
   auto in_range = [&](double a) { return a >= lo && a <= hi; };
-  // The opening angle of a laser-frame direction, unwrapped toward the range.
-  auto opening = [&](double heading_laser) {
-    double a = NormalizeAngle(map_T_laser.theta + heading_laser - d.closed_heading_rad);
-    const double mid = 0.5 * (d.opening_min_rad + d.opening_max_rad);
-    if (a - mid > M_PI) a -= 2 * M_PI;
-    if (a - mid < -M_PI) a += 2 * M_PI;
-    return a;
-  };
 
   // A segment with an end near the hinge, of similar length, heading inside
   // the opening range (Fig. 3, segment 4).
-  double best_dist = options_.hinge_match_m;
+  double best_dist2 = options_.hinge_match_m * options_.hinge_match_m;
   bool found = false;
   for (int j = 0; j < n_ends; ++j) {
-    const ScanSegment& s = segments_[ends[j] / 2];
+    const int si = ends[j] / 2;
+    const SegmentGeometry& g = segment_geometry_[si];
     const bool at_a = ends[j] % 2 == 0;
-    const Vec2& near_end = at_a ? s.a : s.b;
-    const Vec2& far_end = at_a ? s.b : s.a;
-    const double dist = (near_end - h).norm();
-    if (dist >= best_dist) continue;
-    const double len = s.length();
-    if (len < options_.min_length_fraction * d.length_m ||
-        len > options_.max_length_fraction * d.length_m) {
+    const Vec2& near_end = at_a ? segments_[si].a : segments_[si].b;
+    const double dist2 = (near_end - h).squaredNorm();
+    if (dist2 >= best_dist2) continue;
+    if (g.length < options_.min_length_fraction * d.length_m ||
+        g.length > options_.max_length_fraction * d.length_m) {
       continue;
     }
-    const Vec2 dir = far_end - near_end;
-    const double a = opening(std::atan2(dir.y(), dir.x()));
+    const double a = OpeningOf(k, theta + (at_a ? g.heading : g.heading + M_PI));
     if (!in_range(a)) continue;
-    best_dist = dist;
+    best_dist2 = dist2;
     *angle = a;
     found = true;
   }
@@ -405,26 +463,22 @@ bool DoorParticleFilter::MatchDoor(int k, const Frame& frame, double prior, cons
   // A leaf seen only in part (its hinge end hidden behind the frame when seen
   // at a glancing angle): a segment on the leaf's line, running away from
   // the hinge and lying within the leaf's length.
+  const double reach2 = std::pow(d.length_m + options_.hinge_match_m, 2);
   double best_line = options_.partial_line_distance_m;
   for (int j = 0; j < n_bodies; ++j) {
     const ScanSegment& s = segments_[bodies[j]];
-    const double len = s.length();
+    const SegmentGeometry& g = segment_geometry_[bodies[j]];
     // Cheap tests first: a piece of the leaf is no longer than the leaf, and
     // both its ends lie within the leaf's reach of the hinge.
-    if (len < options_.partial_min_length_fraction * d.length_m ||
-        len > d.length_m + options_.hinge_match_m) {
+    if (g.length < options_.partial_min_length_fraction * d.length_m ||
+        g.length > d.length_m + options_.hinge_match_m) {
       continue;
     }
-    const double reach2 = std::pow(d.length_m + options_.hinge_match_m, 2);
-    if ((s.a - h).squaredNorm() > reach2 || (s.b - h).squaredNorm() > reach2) continue;
-    const double gap = PointLineDistance(h, {s.a, s.b});
+    const double ta2 = (s.a - h).squaredNorm(), tb2 = (s.b - h).squaredNorm();
+    if (ta2 > reach2 || tb2 > reach2) continue;
+    const double gap = std::abs(Cross(g.u, h - s.a));
     if (gap >= best_line) continue;
-    const double ta = (s.a - h).norm(), tb = (s.b - h).norm();
-    const Vec2& near_end = ta < tb ? s.a : s.b;
-    const Vec2& far_end = ta < tb ? s.b : s.a;
-    if (std::max(ta, tb) > d.length_m + options_.hinge_match_m) continue;
-    const Vec2 dir = far_end - near_end;
-    const double a = opening(std::atan2(dir.y(), dir.x()));
+    const double a = OpeningOf(k, theta + (ta2 < tb2 ? g.heading : g.heading + M_PI));
     if (!in_range(a)) continue;
     best_line = gap;
     *angle = a;
@@ -434,29 +488,27 @@ bool DoorParticleFilter::MatchDoor(int k, const Frame& frame, double prior, cons
 
   // The fallback (Fig. 3, door 2): a door parallel to the adjacent wall merges
   // with it into a longer segment that passes close to the hinge.
+  const double m = options_.hinge_match_m;
   double best_gap = options_.flush_distance_m;
   for (int j = 0; j < n_bodies; ++j) {
     const ScanSegment& s = segments_[bodies[j]];
-    const double len = s.length();
+    const SegmentGeometry& g = segment_geometry_[bodies[j]];
+    const double len = g.length;
     if (len <= d.length_m) continue;
-    const Vec2 u = (s.b - s.a) / len;
-    const double t = u.dot(h - s.a);
-    if (t < -options_.hinge_match_m || t > len + options_.hinge_match_m) continue;
-    const double gap = PointLineDistance(h, {s.a, s.b});
+    const double t = g.u.dot(h - s.a);
+    if (t < -m || t > len + m) continue;
+    const double gap = std::abs(Cross(g.u, h - s.a));
     if (gap >= best_gap) continue;
-    const double heading = std::atan2(u.y(), u.x());
-    const double a1 = opening(heading), a2 = opening(heading + M_PI);
+    const double a1 = OpeningOf(k, theta + g.heading), a2 = OpeningOf(k, theta + g.heading + M_PI);
     // The segment must cover the whole leaf at that angle, free end included:
     // a wall that merely passes the hinge of an open door (whose doorway then
-    // breaks the wall) must not read as a closed door.
-    auto covers = [&](double a) {
-      if (!in_range(a)) return false;
-      const Vec2 free_end = frame.ToLaser(d.FreeEnd(a));
-      const double tf = u.dot(free_end - s.a);
-      return tf >= -options_.hinge_match_m && tf <= len + options_.hinge_match_m &&
-             PointLineDistance(free_end, {s.a, s.b}) < options_.flush_distance_m + 0.05;
+    // breaks the wall) must not read as a closed door. At a1 the leaf runs
+    // from the hinge along the segment's direction (its free end at t + L on
+    // the line), at a2 against it (t - L).
+    auto covers = [&](double a, double t_free) {
+      return in_range(a) && t_free >= -m && t_free <= len + m;
     };
-    const bool ok1 = covers(a1), ok2 = covers(a2);
+    const bool ok1 = covers(a1, t + d.length_m), ok2 = covers(a2, t - d.length_m);
     if (!ok1 && !ok2) continue;
     best_gap = gap;
     *angle = ok1 && ok2 ? (std::abs(a1 - prior) < std::abs(a2 - prior) ? a1 : a2) : ok1 ? a1 : a2;
@@ -500,10 +552,22 @@ void DoorParticleFilter::PrefilterCandidates(const Pose2& robot_T_laser) {
   for (int k = 0; k < num_doors(); ++k) {
     const Door& d = doors_[k];
     if ((d.hinge - ref.translation()).norm() <= range) {
+      // Lengths do not depend on the pose, and a segment's opening angle
+      // differs from the reference particle's by the heading difference
+      // (at most dtheta): both narrow the candidates exactly.
+      const double lo = d.opening_min_rad - options_.range_margin_rad - dtheta;
+      const double hi = d.opening_max_rad + options_.range_margin_rad + dtheta;
       for (size_t si = 0; si < segments_.size(); ++si) {
         const ScanSegment& sg = segments_[si];
+        const SegmentGeometry& g = segment_geometry_[si];
+        if (g.length < options_.partial_min_length_fraction * d.length_m) continue;
+        const bool leaf_length = g.length >= options_.min_length_fraction * d.length_m &&
+                                 g.length <= options_.max_length_fraction * d.length_m;
         for (int end = 0; end < 2; ++end) {
+          if (!leaf_length) break;
           const Vec2& p = end == 0 ? sg.a : sg.b;
+          const double a = OpeningOf(k, ref.theta + (end == 0 ? g.heading : g.heading + M_PI));
+          if (a < lo || a > hi) continue;
           const double slack = r + p.norm() * dtheta;
           if ((to_map(p) - d.hinge).norm() <= options_.hinge_match_m + slack) {
             cand_ends_.push_back(static_cast<int>(2 * si + end));
@@ -528,27 +592,39 @@ void DoorParticleFilter::OnWeighted(const LaserScan& scan, const Pose2& robot_T_
   // looks for its doors in them from its own pose and updates its Kalman
   // filters with the observed angles.
   extractor_.Extract(scan, &segments_);
+  SetSegmentGeometry();
   PrefilterCandidates(robot_T_laser);
   if (!prefiltered_) BuildSegmentHash();
   const int n = size();
   observed_.assign(static_cast<size_t>(n) * doors_.size(), 0);
   const double r = options_.observation_sigma_rad * options_.observation_sigma_rad;
   const double range2 = options_.observation_range_m * options_.observation_range_m;
+  // The doors worth looking for: with the pre-selection, those with
+  // candidate segments; otherwise all of them.
+  std::vector<int> looked_for;
+  for (int k = 0; k < num_doors(); ++k) {
+    if (!prefiltered_ || cand_end_start_[k] != cand_end_start_[k + 1] ||
+        cand_body_start_[k] != cand_body_start_[k + 1]) {
+      looked_for.push_back(k);
+    }
+  }
+  const Pose2& mount = robot_T_laser;
+  const double mount_c = std::cos(mount.theta), mount_s = std::sin(mount.theta);
   pool().ParallelFor(n, [&](int begin, int end) {
     for (int i = begin; i < end; ++i) {
-      const double c = std::cos(p_.theta[i]), s = std::sin(p_.theta[i]);
-      const Pose2& mount = robot_T_laser;
+      if (looked_for.empty()) break;
+      const double c = cos_theta_[i], s = sin_theta_[i];
       const LaserFrame frame(Pose2(p_.x[i] + c * mount.x - s * mount.y,
-                                   p_.y[i] + s * mount.x + c * mount.y, p_.theta[i] + mount.theta));
+                                   p_.y[i] + s * mount.x + c * mount.y, p_.theta[i] + mount.theta),
+                             c * mount_c - s * mount_s, s * mount_c + c * mount_s);
       const size_t row = Row(i);
-      for (int k = 0; k < num_doors(); ++k) {
+      for (const int k : looked_for) {
         const Vec2 dv = doors_[k].hinge - frame.pose.translation();
         if (dv.squaredNorm() > range2) continue;
         double z;
         if (prefiltered_) {
           const int e0 = cand_end_start_[k], e1 = cand_end_start_[k + 1];
           const int b0 = cand_body_start_[k], b1 = cand_body_start_[k + 1];
-          if (e0 == e1 && b0 == b1) continue;
           if (!MatchDoor(k, frame, mean_[row + k], cand_ends_.data() + e0, e1 - e0,
                          cand_bodies_.data() + b0, b1 - b0, &z)) {
             continue;
@@ -562,6 +638,7 @@ void DoorParticleFilter::OnWeighted(const LaserScan& scan, const Pose2& robot_T_
         const double gain = v / (v + r);
         m = std::clamp(m + gain * (z - m), doors_[k].opening_min_rad, doors_[k].opening_max_rad);
         v = (1.0 - gain) * v;
+        dir_[row + k] = RotateDirection(k, m);
         observed_[row + k] = 1;
       }
     }
@@ -572,33 +649,49 @@ void DoorParticleFilter::OnWeighted(const LaserScan& scan, const Pose2& robot_T_
 void DoorParticleFilter::OnStationaryScan(const LaserScan& scan, const Pose2& robot_T_laser,
                                           double dt_s) {
   OnPredict(dt_s);
+  ComputeHeadingTrig();
   OnWeighted(scan, robot_T_laser);
+}
+
+void DoorParticleFilter::ComputeHeadingTrig() {
+  for (int i = 0; i < size(); ++i) {
+    cos_theta_[i] = std::cos(p_.theta[i]);
+    sin_theta_[i] = std::sin(p_.theta[i]);
+  }
 }
 
 void DoorParticleFilter::ComputeDoorEstimates() {
   const int n = size();
   if (n == 0) return;
   const std::vector<double>& w = weights();
+  const size_t nd = doors_.size();
+  // One pass over the rows: per door the weighted sums of the means, of
+  // var + mean^2 (law of total variance: E[var] + Var[mean] = E[var + m^2] -
+  // E[m]^2) and of the observed flags.
+  std::vector<double> sum_m(nd, 0.0), sum_m2(nd, 0.0), sum_obs(nd, 0.0);
+  const bool have_observed = !observed_.empty();
+  for (int i = 0; i < n; ++i) {
+    const double* m = mean_.data() + Row(i);
+    const double* v = var_.data() + Row(i);
+    for (size_t k = 0; k < nd; ++k) {
+      sum_m[k] += w[i] * m[k];
+      sum_m2[k] += w[i] * (v[k] + m[k] * m[k]);
+    }
+    if (have_observed) {
+      const uint8_t* o = observed_.data() + Row(i);
+      for (size_t k = 0; k < nd; ++k) sum_obs[k] += w[i] * o[k];
+    }
+  }
   for (int k = 0; k < num_doors(); ++k) {
-    double mean = 0.0, observed = 0.0;
-    for (int i = 0; i < n; ++i) {
-      mean += w[i] * mean_[Row(i) + k];
-      if (!observed_.empty()) observed += w[i] * observed_[Row(i) + k];
-    }
-    // Law of total variance: E[var] + Var[mean].
-    double var = 0.0;
-    for (int i = 0; i < n; ++i) {
-      const double dm = mean_[Row(i) + k] - mean;
-      var += w[i] * (var_[Row(i) + k] + dm * dm);
-    }
+    const double mean = sum_m[k];
+    const double var = std::max(0.0, sum_m2[k] - mean * mean);
     DoorEstimate& e = door_estimates_[k];
     ref_angle_[k] = mean;
-    ref_dir_[k] = Vec2(std::cos(doors_[k].closed_heading_rad + mean),
-                       std::sin(doors_[k].closed_heading_rad + mean));
+    ref_dir_[k] = LeafDirection(k, mean);
     e.angle_rad = mean;
     e.std_rad = std::sqrt(var);
     e.state = doors_[k].Classify(mean);
-    e.observed_weight = observed;
+    e.observed_weight = sum_obs[k];
   }
 }
 
@@ -609,16 +702,19 @@ void DoorParticleFilter::OnResample(const std::vector<int>& parents) {
   const int n = static_cast<int>(parents.size());
   next_mean_.resize(static_cast<size_t>(n) * d);
   next_var_.resize(next_mean_.size());
+  next_dir_.resize(next_mean_.size());
   next_observed_.assign(next_mean_.size(), 0);
   for (int m = 0; m < n; ++m) {
     const int i = parents[m];
     if (i < 0) continue;
     std::copy_n(mean_.begin() + Row(i), d, next_mean_.begin() + m * d);
     std::copy_n(var_.begin() + Row(i), d, next_var_.begin() + m * d);
+    std::copy_n(dir_.begin() + Row(i), d, next_dir_.begin() + m * d);
     std::copy_n(observed_.begin() + Row(i), d, next_observed_.begin() + m * d);
   }
   std::swap(mean_, next_mean_);
   std::swap(var_, next_var_);
+  std::swap(dir_, next_dir_);
   observed_.swap(next_observed_);
   for (int m = 0; m < n; ++m) {
     if (parents[m] < 0) SetPrior(m);

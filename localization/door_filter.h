@@ -1,6 +1,7 @@
 #ifndef DOORNAV_LOCALIZATION_DOOR_FILTER_H_
 #define DOORNAV_LOCALIZATION_DOOR_FILTER_H_
 
+#include <algorithm>
 #include <vector>
 
 #include "core/door.h"
@@ -83,6 +84,7 @@ class DoorParticleFilter : public ParticleFilter {
   void SetDoorState(int particle, int door, double mean_rad, double var_rad2) {
     mean_[Row(particle) + door] = mean_rad;
     var_[Row(particle) + door] = var_rad2;
+    dir_[Row(particle) + door] = LeafDirection(door, mean_rad);
   }
   const std::vector<ScanSegment>& segments() const { return segments_; }
 
@@ -115,6 +117,10 @@ class DoorParticleFilter : public ParticleFilter {
   bool MatchDoor(int door, const Frame& frame, double prior_angle_rad, const int* ends,
                  int n_ends, const int* bodies, int n_bodies, double* angle) const;
   void PrefilterCandidates(const Pose2& robot_T_laser);
+  // The opening angle of door k for a leaf with this map heading, wrapped to
+  // within pi of the middle of its range.
+  double OpeningOf(int k, double map_heading_rad) const;
+  void SetSegmentGeometry();
   size_t Row(int particle) const { return static_cast<size_t>(particle) * doors_.size(); }
   void SetPrior(int particle);
   void BuildDoorGrid();
@@ -124,7 +130,18 @@ class DoorParticleFilter : public ParticleFilter {
   std::vector<Door> doors_;
   DoorFilterOptions options_;
   std::vector<double> mean_, var_, next_mean_, next_var_;
+  // The leaf's unit direction at each mean (particles x doors), kept with the
+  // means so the importance loop needs no trigonometry.
+  std::vector<Vec2> dir_, next_dir_;
+  Vec2 LeafDirection(int door, double angle_rad) const {
+    const double phi = doors_[door].closed_heading_rad + angle_rad;
+    return {std::cos(phi), std::sin(phi)};
+  }
   std::vector<uint8_t> observed_, next_observed_;  // per particle x door, this update
+  // cos and sin of each particle's heading, from the importance loop for the
+  // door state update that follows it (sized in OnPredict).
+  mutable std::vector<double> cos_theta_, sin_theta_;
+  void ComputeHeadingTrig();
 
   // Which doors may explain an endpoint: a coarse grid over the map holding,
   // per cell, the doors whose swept disc (plus margin) reaches it (CSR).
@@ -136,11 +153,21 @@ class DoorParticleFilter : public ParticleFilter {
   int door_grid_w_ = 0, door_grid_h_ = 0;
   double door_grid_x0_ = 0, door_grid_y0_ = 0;
   std::vector<int> door_cell_start_, door_cell_doors_;
+  // 1 where a door-grid cell lists a door: a byte per cell (tens of kB) is
+  // what the importance loop tests for every beam.
+  std::vector<uint8_t> door_cell_listed_;
 
   // Segments of the current scan, in the laser frame, and a hash of their end
   // points for the hinge look-up.
   LineExtractor extractor_;
   std::vector<ScanSegment> segments_;
+  // Per segment, in the laser frame: length, unit direction a -> b, heading.
+  struct SegmentGeometry {
+    double length = 0.0;
+    Vec2 u = Vec2::UnitX();
+    double heading = 0.0;
+  };
+  std::vector<SegmentGeometry> segment_geometry_;
   std::vector<int> body_start_, body_items_;
   std::vector<std::pair<int, int>> body_pairs_;  // (cell, segment)
   double hash_res_ = 0.5;
@@ -151,6 +178,21 @@ class DoorParticleFilter : public ParticleFilter {
   bool prefiltered_ = false;
   std::vector<int> cand_end_start_, cand_ends_, cand_body_start_, cand_bodies_;
   std::vector<DoorEstimate> door_estimates_;
+
+  // The door term of Eqs. (5)-(6) as a function of one number: with
+  // var = sigma_hit^2 (1 + x) and q = dist^2 / (2 var), the end-point model
+  //   log(z_hit sqrt(sigma_hit^2 / var) exp(-q) + z_rand / z_max)
+  // is F(q + ln(1 + x) / 2), F(u) = log(z_hit exp(-u) + z_rand / z_max),
+  // tabulated on [0, kDoorTermMax] and interpolated (error < 1e-5; the static
+  // field itself is quantised in steps of ~0.02).
+  static constexpr int kDoorTermSteps = 1024;
+  static constexpr float kDoorTermMax = 16.0f;
+  std::vector<float> door_term_;
+  float DoorTerm(float u) const {
+    const float f = std::min(u, kDoorTermMax) * (kDoorTermSteps / kDoorTermMax);
+    const int i = std::min(static_cast<int>(f), kDoorTermSteps - 1);
+    return door_term_[i] + (f - i) * (door_term_[i + 1] - door_term_[i]);
+  }
 };
 
 }  // namespace doornav::localization

@@ -373,8 +373,6 @@ bool DoorMapper::LiesOnWall(const LeafCandidate& c) const {
 
 namespace {
 
-double Cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
-
 // An observation of a leaf at a hinge: the heading from the hinge to its far end.
 struct AtHinge {
   double heading;
