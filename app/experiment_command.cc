@@ -84,9 +84,11 @@ bool Gnuplot(const fs::path& dir, const std::string& name, const std::string& sc
   WriteText(gp, script);
   const std::string cmd = "cd '" + dir.string() + "' && gnuplot '" + gp.filename().string() + "' 2>&1";
   if (std::system(cmd.c_str()) != 0) {
-    spdlog::warn("gnuplot failed or is missing: {} not drawn", name);
+    spdlog::warn("gnuplot failed or is missing: {} not drawn (script kept: {})", name, gp.string());
     return false;
   }
+  // The plot is drawn; its script (rewritten on every run) is not kept.
+  fs::remove(gp);
   return true;
 }
 
@@ -95,6 +97,9 @@ struct ExperimentArgs {
   std::string out;
   int runs = 10;
   bool quick = false;
+  // Global localization: both filters with augmented MCL's recovery (random
+  // particles when the scan likelihood falls below its long-term average).
+  bool no_recovery = false;
   std::string json;
   int workers = 0;
 };
@@ -230,6 +235,7 @@ nlohmann::json Global(const ExperimentArgs& args, const fs::path& dir, std::stri
     o.particles = j.count;
     o.global = true;
     o.mcl.threads = 1;
+    o.mcl.augmented = !args.no_recovery;
     const Scenario& s = scenarios[j.config];
     j.result = navigation::RunLocalization(s, grids[j.config], s.DoorGeometry(), o,
                                            s.seed + 7919ULL * j.run + j.count);
@@ -277,15 +283,29 @@ nlohmann::json Global(const ExperimentArgs& args, const fs::path& dir, std::stri
             "     '' using ($3*100) skip 1 lc rgb '#2563eb' title 'door-aware RBPF'\n");
   }
   WriteText(dir / "global_runs.csv", runs_csv);
-  *md += "\n![closed](global_closed.png)\n![partial](global_partial.png)\n\n"
-         "Where this differs from the paper: with 50,000 particles both filters localize in "
-         "every run, as the paper's MCL does with closed doors; below that both succeed in some "
-         "runs only, and the door-aware filter is not clearly ahead at 5,000 particles as it is "
-         "in the paper. What we see in `global_runs.csv`: both filters, with the same amcl-like "
-         "settings, commit to one hypothesis within the first scans (KLD then shrinks the set), "
-         "and a wrong one is not left again; and since every particle estimates the doors it "
-         "sees from its own pose, a particle at a wrong place explains the leaves it sees as "
-         "well as one at the right place, so doors add little to tell places apart at first.\n\n";
+  *md += "\n![closed](global_closed.png)\n![partial](global_partial.png)\n\n";
+  *md += args.no_recovery
+             ? "Both filters without recovery (`--no-recovery`): KLD-sampling MCL as amcl without "
+               "`recovery_alpha_*`.\n\n"
+             : "Both filters with the same augmented-MCL recovery (alpha_slow 0.001, alpha_fast 0.1: "
+               "uniform particles are injected while the scan likelihood is below its long-term "
+               "average); `--no-recovery` runs them without.\n\n";
+  // The verdict, from the figures: the paper's claim is that the door-aware
+  // filter localizes robustly with partly open doors at 5,000 particles where
+  // MCL needs far more.
+  if (summary.contains("partial") && summary["partial"].contains("5000")) {
+    const double d = summary["partial"]["5000"]["doors_success_rate"];
+    const double m = summary["partial"]["5000"]["mcl_success_rate"];
+    char line[320];
+    std::snprintf(line, sizeof(line),
+                  "Partly open doors at 5,000 particles: door-aware %.0f %%, MCL %.0f %% (%s).\n\n",
+                  100 * d, 100 * m,
+                  runs < 10                ? "too few runs for a verdict"
+                  : d >= 0.9 && d >= m + 0.1 ? "as the paper: the door-aware filter is robust where MCL is not"
+                  : d >= m + 0.1           ? "door-aware ahead, but below the paper's robustness (90 %)"
+                                           : "the filters are level here, unlike the paper");
+    *md += line;
+  }
   return summary;
 }
 
@@ -409,7 +429,8 @@ int RunExperiment(const ExperimentArgs& args) {
   const auto t0 = std::chrono::steady_clock::now();
   std::string md = "# doornav experiment: " + args.kind + "\n\nCommand: `doornav experiment " + args.kind +
                    " --out " + args.out + " --runs " + std::to_string(args.runs) +
-                   (args.quick ? " --quick" : "") + "`, " + std::to_string(Workers(args)) +
+                   (args.quick ? " --quick" : "") +
+                   (args.no_recovery ? " --no-recovery" : "") + "`, " + std::to_string(Workers(args)) +
                    " worker threads.\n\n";
   nlohmann::json summary;
   if (args.kind == "tracking") {
@@ -445,6 +466,8 @@ void AddExperimentCommand(CLI::App* app, Runner* run) {
   sub->add_option("--out", args->out, "Folder for the CSV, PNG plots and report.md")->required();
   sub->add_option("--runs", args->runs, "Runs per configuration (default 10)")->check(CLI::Range(1, 1000));
   sub->add_flag("--quick", args->quick, "A small version (2 runs, fewer particle counts), for CI");
+  sub->add_flag("--no-recovery", args->no_recovery,
+                "global: run both filters without augmented-MCL recovery");
   sub->add_option("--workers", args->workers, "Runs in parallel (default: the machine's cores)");
   sub->add_option("--json", args->json, "Write a JSON summary here");
   sub->callback([run, args] { *run = [args] { return RunExperiment(*args); }; });

@@ -26,6 +26,7 @@ struct LocalizeArgs {
   int particles = 5000;
   bool fixed = false;
   bool global = false;
+  bool augmented = false;
   int runs = 1;
   int64_t seed = -1;
   int beams = 60;
@@ -61,6 +62,7 @@ int RunLocalize(const LocalizeArgs& args) {
   options.mcl.field.sigma_hit_m = args.sigma_hit_m;
   options.mcl.update_min_d_m = args.update_min_d_m;
   options.mcl.likelihood_exponent = args.exponent;
+  options.mcl.augmented = args.augmented;
   const uint64_t base_seed = args.seed >= 0 ? static_cast<uint64_t>(args.seed) : scenario.seed;
 
   nlohmann::json rows = nlohmann::json::array();
@@ -163,6 +165,9 @@ void AddLocalizeCommand(CLI::App* app, Runner* run) {
       ->check(CLI::Range(10, 1000000));
   sub->add_flag("--fixed", args->fixed, "Keep the particle count fixed (no KLD adaptation)");
   sub->add_flag("--global", args->global, "Start from a uniform particle set (global localization)");
+  sub->add_flag("--augmented", args->augmented,
+                "Augmented MCL: inject uniform particles when the scan likelihood drops below its "
+                "long-term average (recovery from a wrong hypothesis)");
   sub->add_option("--runs", args->runs, "Runs with different seeds")->check(CLI::Range(1, 10000));
   sub->add_option("--map", args->door_map, "Use this *.doors.json instead of the scenario's map");
   sub->add_option("--seed", args->seed, "Base seed (default: the scenario's)");
