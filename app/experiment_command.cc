@@ -100,6 +100,11 @@ struct ExperimentArgs {
   // Global localization: both filters with augmented MCL's recovery (random
   // particles when the scan likelihood falls below its long-term average).
   bool no_recovery = false;
+  // Global localization: the end-point model's sigma_hit for both filters.
+  // amcl's default, 0.2 m, is twice the one the filters track with (0.1 m):
+  // the wider model widens the basin around the truth that a uniform set of
+  // particles must land in.
+  double global_sigma_hit_m = 0.2;
   std::string json;
   int workers = 0;
 };
@@ -236,6 +241,7 @@ nlohmann::json Global(const ExperimentArgs& args, const fs::path& dir, std::stri
     o.global = true;
     o.mcl.threads = 1;
     o.mcl.augmented = !args.no_recovery;
+    o.mcl.field.sigma_hit_m = args.global_sigma_hit_m;
     const Scenario& s = scenarios[j.config];
     j.result = navigation::RunLocalization(s, grids[j.config], s.DoorGeometry(), o,
                                            s.seed + 7919ULL * j.run + j.count);
@@ -249,16 +255,19 @@ nlohmann::json Global(const ExperimentArgs& args, const fs::path& dir, std::stri
   for (int c = 0; c < 2; ++c) {
     std::string csv = "particles,mcl_success,doors_success\n";
     for (int n : counts) {
-      double rate[2] = {0, 0};
+      int localized[2] = {0, 0};
       for (const Job& j : jobs) {
         if (j.config != c || j.count != n) continue;
-        rate[j.method] += j.result.localized ? 1.0 / runs : 0.0;
+        localized[j.method] += j.result.localized ? 1 : 0;
         char line[200];
         std::snprintf(line, sizeof(line), "%s,%s,%d,%d,%d,%.1f,%.3f,%.3f\n", configs[c].c_str(),
                       j.method ? "doors" : "mcl", n, j.run, j.result.localized ? 1 : 0,
                       j.result.time_to_converge_s, j.result.final_error_m, j.result.update_ms);
         runs_csv += line;
       }
+      // Counted, then divided: a sum of 1 / runs steps is not exactly k / runs.
+      const double rate[2] = {static_cast<double>(localized[0]) / runs,
+                              static_cast<double>(localized[1]) / runs};
       csv += std::to_string(n) + "," + std::to_string(rate[0]) + "," + std::to_string(rate[1]) + "\n";
       std::string paper = "";
       if (c == 0 && n == 10000) paper = "MCL 80 %, doors 100 %";
@@ -290,6 +299,8 @@ nlohmann::json Global(const ExperimentArgs& args, const fs::path& dir, std::stri
              : "Both filters with the same augmented-MCL recovery (alpha_slow 0.001, alpha_fast 0.1: "
                "uniform particles are injected while the scan likelihood is below its long-term "
                "average); `--no-recovery` runs them without.\n\n";
+  *md += fmt::format("End-point model sigma_hit {:.2f} m for both filters (`--sigma-hit`; tracking "
+                     "uses 0.1 m).\n\n", args.global_sigma_hit_m);
   // The verdict, from the figures: the paper's claim is that the door-aware
   // filter localizes robustly with partly open doors at 5,000 particles where
   // MCL needs far more.
@@ -430,7 +441,9 @@ int RunExperiment(const ExperimentArgs& args) {
   std::string md = "# doornav experiment: " + args.kind + "\n\nCommand: `doornav experiment " + args.kind +
                    " --out " + args.out + " --runs " + std::to_string(args.runs) +
                    (args.quick ? " --quick" : "") +
-                   (args.no_recovery ? " --no-recovery" : "") + "`, " + std::to_string(Workers(args)) +
+                   (args.no_recovery ? " --no-recovery" : "") +
+                   (args.kind == "global" ? fmt::format(" --sigma-hit {:.2f}", args.global_sigma_hit_m) : "") +
+                   "`, " + std::to_string(Workers(args)) +
                    " worker threads.\n\n";
   nlohmann::json summary;
   if (args.kind == "tracking") {
@@ -468,6 +481,9 @@ void AddExperimentCommand(CLI::App* app, Runner* run) {
   sub->add_flag("--quick", args->quick, "A small version (2 runs, fewer particle counts), for CI");
   sub->add_flag("--no-recovery", args->no_recovery,
                 "global: run both filters without augmented-MCL recovery");
+  sub->add_option("--sigma-hit", args->global_sigma_hit_m,
+                  "global: end-point model sigma_hit for both filters (m, default 0.2)")
+      ->check(CLI::Range(0.01, 2.0));
   sub->add_option("--workers", args->workers, "Runs in parallel (default: the machine's cores)");
   sub->add_option("--json", args->json, "Write a JSON summary here");
   sub->callback([run, args] { *run = [args] { return RunExperiment(*args); }; });

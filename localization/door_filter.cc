@@ -164,6 +164,19 @@ inline float FastLog1p(float x) {
          2.0f * t * (1.0f + t2 * (1.0f / 3.0f + t2 * (0.2f + t2 * (1.0f / 7.0f))));
 }
 
+// The argument u of the tabulated door term (DoorParticleFilter::DoorTerm):
+// with x = (d dist / d a)^2 var(a) / sigma_hit^2, the variance is
+// sigma_hit^2 (1 + x) and u = dist^2 / (2 sigma_hit^2 (1 + x)) + ln(1 + x) / 2.
+// False beyond 3 sigma (q > 4.5), where the term is no better than the floor.
+inline bool DoorTermArgument(double dist, double dd, double angle_var, double inv_sigma2,
+                             float* u) {
+  const double x = dd * dd * angle_var * inv_sigma2;
+  const double q = dist * dist * inv_sigma2 / (2.0 * (1.0 + x));
+  if (q > 4.5) return false;
+  *u = static_cast<float>(q) + 0.5f * FastLog1p(static_cast<float>(x));
+  return true;
+}
+
 // Distance from a point (v = point - hinge) to door d's leaf centre line with
 // direction u, and its derivative with respect to the opening angle: zero
 // nearest the hinge (rotating does not move it), minus the distance along
@@ -186,6 +199,13 @@ inline double LeafLineDistance(const Door& d, const Vec2& u, double vx, double v
 }
 
 }  // namespace
+
+double DoorParticleFilter::DoorTermLogLikelihood(double dist_m, double dd, double angle_var) const {
+  const double sigma = options().field.sigma_hit_m;
+  float u;
+  if (!DoorTermArgument(dist_m, dd, angle_var, 1.0 / (sigma * sigma), &u)) u = kDoorTermMax;
+  return DoorTerm(u);
+}
 
 double DoorParticleFilter::LeafDistance(int k, double angle, const Vec2& p, double* deriv) const {
   const Door& d = doors_[k];
@@ -263,18 +283,18 @@ void DoorParticleFilter::AccumulateLogLikelihood(int begin, int end, double* log
         double dd;
         double dist = LeafLineDistance(d, dir_[row + k], ex - d.hinge.x(), ey - d.hinge.y(), &dd);
         dist = std::max(0.0, dist - half_thick);
-        const double x = dd * dd * var_[row + k] * inv_sigma2;
-        const double q = dist * dist * inv_sigma2 / (2.0 * (1.0 + x));
+        float u;
         // Beyond 3 sigma the door term is no better than the uniform floor,
         // which the static term already matches.
-        const float u = static_cast<float>(q) + 0.5f * FastLog1p(static_cast<float>(x));
-        u_best = q > 4.5 ? u_best : std::min(u_best, u);
+        if (!DoorTermArgument(dist, dd, var_[row + k], inv_sigma2, &u)) continue;
+        u_best = std::min(u_best, u);
       }
       // Maximum-likelihood association between the static map and each
       // door: the hinge is both a grid cell and a leaf end, and taking the
       // better of the two counts it once.
-      const double gain = std::max(0.0, static_cast<double>(DoorTerm(u_best)) - end_static[b]);
-      sum += u_best < kDoorTermMax ? gain : 0.0;
+      if (u_best < kDoorTermMax) {
+        sum += std::max(0.0, static_cast<double>(DoorTerm(u_best)) - end_static[b]);
+      }
     }
     log_lik[i] += sum;
   }

@@ -92,6 +92,12 @@ class DoorParticleFilter : public ParticleFilter {
   // derivative with respect to a (for Eq. 6's first-order marginalisation).
   double LeafDistance(int door, double angle_rad, const Vec2& p, double* d_dist_d_angle) const;
 
+  // The door term of Eqs. (5)-(6), log p, for an endpoint dist_m from the
+  // leaf face where d dist / d angle is d_dist_d_angle and the angle's
+  // variance angle_var_rad2: computed as the importance loop computes it (the
+  // tabulated end-point model), for tests against LikelihoodField's.
+  double DoorTermLogLikelihood(double dist_m, double d_dist_d_angle, double angle_var_rad2) const;
+
   // The angle observation the scan's segments give of door k from laser pose
   // map_T_laser, near `prior_angle_rad` (for the flush-with-wall fallback's
   // orientation); false when no segment observes it.

@@ -6,6 +6,7 @@
 
 #include "core/ros_map.h"
 #include "core/scenario.h"
+#include "localization/likelihood_field.h"
 #include "navigation/localization_run.h"
 #include "sim/simulator.h"
 #include "tests/test_util.h"
@@ -84,6 +85,34 @@ TEST(DoorFilterTest, TaylorVarianceUsesTheTrueDerivative) {
         (f.LeafDistance(k, a + h, p, nullptr) - f.LeafDistance(k, a - h, p, nullptr)) / (2 * h);
     EXPECT_NEAR(analytic, numeric, 1e-5) << p.transpose();
   }
+}
+
+TEST(DoorFilterTest, TabulatedDoorTermMatchesTheEndPointModel) {
+  // The importance loop's door term (a table of the end-point model over
+  // q + ln(1 + x) / 2) against LikelihoodField's exp and log, with the
+  // variance sigma_hit^2 + (d dist / d a)^2 var(a) of Eq. (6).
+  const Corridor c("corridor-partial");
+  const MclOptions o = SmallOptions(1);
+  const DoorParticleFilter f(c.map.grid, c.scenario.DoorGeometry(), o, {}, 30.0, 1);
+  const LikelihoodField field(c.map.grid, o.field, 30.0);
+  const double s2 = o.field.sigma_hit_m * o.field.sigma_hit_m;
+  int compared = 0;
+  for (double dist : {0.0, 0.02, 0.05, 0.1, 0.2, 0.3}) {
+    for (double dd : {0.0, 0.2, 0.5, 0.9}) {
+      for (double var_a : {1e-6, 1e-3, 0.03, 0.5}) {
+        const double var = s2 + dd * dd * var_a;
+        if (dist * dist > 9.0 * var) continue;  // beyond 3 sigma: never evaluated
+        EXPECT_NEAR(f.DoorTermLogLikelihood(dist, dd, var_a), field.LogLikelihoodOfDistance(dist, var),
+                    1e-4)
+            << dist << " " << dd << " " << var_a;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 60);
+  // A leaf believed at its angle explains a beam on it (0.9 m along the leaf)
+  // far better than one believed anywhere in a wide range.
+  EXPECT_GT(f.DoorTermLogLikelihood(0.0, 0.9, 1e-4), f.DoorTermLogLikelihood(0.0, 0.9, 0.5) + 1.5);
 }
 
 TEST(DoorFilterTest, AssociationChoosesTheDoorWhenItIsNearer) {
