@@ -148,9 +148,9 @@ void DoorParticleFilter::OnPredict(double dt_s) {
 
 namespace {
 
-// ln(1 + x) for x >= 0 in float, without libm: the exponent of 1 + x, and the
-// mantissa m in [1, 2) by ln m = 2 atanh((m - 1) / (m + 1)) to the t^7 term
-// (absolute error < 2e-5).
+// ln(1 + x) for x >= 0 in float, without libm or a division: the exponent of
+// 1 + x, and ln m for its mantissa m in [1, 2) by a degree-6 polynomial in
+// m - 1 interpolating at the Chebyshev nodes (absolute error < 2e-6).
 inline float FastLog1p(float x) {
   const float y = 1.0f + x;
   uint32_t bits;
@@ -159,9 +159,13 @@ inline float FastLog1p(float x) {
   bits = (bits & 0x007fffffu) | 0x3f800000u;
   float m;
   std::memcpy(&m, &bits, sizeof m);
-  const float t = (m - 1.0f) / (m + 1.0f), t2 = t * t;
-  return static_cast<float>(e) * 0.69314718f +
-         2.0f * t * (1.0f + t2 * (1.0f / 3.0f + t2 * (0.2f + t2 * (1.0f / 7.0f))));
+  const float t = m - 1.0f;
+  const float p =
+      1.69366266e-6f +
+      t * (0.999832595f +
+           t * (-0.497203331f +
+                t * (0.315041280f + t * (-0.189019548f + t * (0.0815231776f + t * -0.0170296106f)))));
+  return static_cast<float>(e) * 0.69314718f + p;
 }
 
 // The argument u of the tabulated door term (DoorParticleFilter::DoorTerm):
@@ -439,8 +443,14 @@ double DoorParticleFilter::OpeningOf(int k, double map_heading_rad) const {
   // Wrapped to within pi of the range's middle.
   const Door& d = doors_[k];
   const double mid = 0.5 * (d.opening_min_rad + d.opening_max_rad);
-  const double a = map_heading_rad - d.closed_heading_rad - mid;
-  return mid + a - 2.0 * M_PI * std::floor((a + M_PI) / (2.0 * M_PI));
+  double a = map_heading_rad - d.closed_heading_rad - mid;
+  // (Headings here are sums of a few normalised angles: a couple of turns at
+  // most, and this is cheaper than floor, which baseline x86-64 has no
+  // instruction for.)
+  if (!(std::abs(a) < 8.0 * M_PI)) return mid + NormalizeAngle(a);  // (and NaN)
+  while (a >= M_PI) a -= 2.0 * M_PI;
+  while (a < -M_PI) a += 2.0 * M_PI;
+  return mid + a;
 }
 
 template <typename Frame>
