@@ -121,6 +121,8 @@ int RunLocalize(const LocalizeArgs& args) {
                            {"particles", args.particles},
                            {"fixed", args.fixed},
                            {"global", args.global},
+                           {"augmented", args.augmented},
+                           {"sigma_hit_m", args.sigma_hit_m},
                            {"runs", args.runs},
                            {"mean_error_m", sum_mean / n},
                            {"max_error_m", max_err},

@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
 #include <string>
 
+#include "core/file_util.h"
 #include "tests/test_util.h"
 
 namespace doornav {
@@ -54,6 +56,28 @@ TEST_F(CliFilesTest, MalformedScenarioPrintsOneLineAndExits2) {
   const auto r = RunDoornav("check " + s);
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.out, "doornav: " + s + ": robot.start: must be [x, y, theta]\n");
+}
+
+TEST_F(CliFilesTest, GlobalLocalizationWithRecoveryReportsItsSettingsAndRuns) {
+  const std::string json = Path("g.json");
+  const auto r = RunDoornav(std::string("localize ") + DOORNAV_SOURCE_DIR +
+                            "/maps/corridor-partial.scenario.json --method doors --global --augmented "
+                            "--sigma-hit 0.2 --particles 2000 --runs 3 --seed 100 --json " + json);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(ReadFile(json));
+  EXPECT_TRUE(j["augmented"].get<bool>());
+  EXPECT_DOUBLE_EQ(j["sigma_hit_m"].get<double>(), 0.2);
+  ASSERT_EQ(j["per_run"].size(), 3u);
+  // The success rate is the share of runs localized, and a localized run
+  // ends converged within 0.3 m of the truth.
+  int localized = 0;
+  for (const auto& run : j["per_run"]) {
+    if (run["localized"].get<bool>()) {
+      ++localized;
+      EXPECT_LT(run["final_error_m"].get<double>(), 0.3) << run.dump();
+    }
+  }
+  EXPECT_DOUBLE_EQ(j["success_rate"].get<double>(), localized / 3.0);
 }
 
 TEST_F(CliFilesTest, GoodMapIsDescribed) {
