@@ -236,13 +236,12 @@ void DoorParticleFilter::AccumulateLogLikelihood(int begin, int end, double* log
   const double near_max = f.LogLikelihoodOfDistance(0.0) - options_.skip_door_below_max;
   const double inv_sigma2 = 1.0 / sigma2;
   const double half_thick = 0.5 * options_.leaf_thickness_m;
-  // Per beam of the current particle: its endpoint and static term, and the
-  // beams that may have a door term (listed without branching, so this first
-  // pass runs as MCL's loop does; the door pass then sees only its beams).
-  thread_local std::vector<double> end_x, end_y, end_static;
+  // Per beam of the current particle: its static term and door-grid cell,
+  // and the beams that may have a door term (listed without branching, so
+  // this first pass runs as MCL's loop does; the door pass then sees only its
+  // beams, whose endpoints it recomputes).
+  thread_local std::vector<double> end_static;
   thread_local std::vector<int> door_beams, beam_cell;
-  end_x.resize(nb);
-  end_y.resize(nb);
   end_static.resize(nb);
   door_beams.resize(nb);
   beam_cell.resize(nb);
@@ -262,8 +261,6 @@ void DoorParticleFilter::AccumulateLogLikelihood(int begin, int end, double* log
       const double best = inside ? f.LogLikelihoodAt(ix, iy) : f.log_p_outside();
       const int cell = (iy >> kDoorGridShift) * door_grid_w_ + (ix >> kDoorGridShift);
       sum += best;
-      end_x[b] = ex;
-      end_y[b] = ey;
       end_static[b] = best;
       beam_cell[b] = cell;
       // A door term is at most log(z_hit + z_rand / z_max), the static term's
@@ -274,7 +271,8 @@ void DoorParticleFilter::AccumulateLogLikelihood(int begin, int end, double* log
     }
     for (int m = 0; m < n_door; ++m) {
       const int b = door_beams[m];
-      const double ex = end_x[b], ey = end_y[b];
+      const double ex = px + c * pts[b].x() - s * pts[b].y();
+      const double ey = py + s * pts[b].x() + c * pts[b].y();
       const int cell = beam_cell[b];
       // The best door's argument of the tabulated door term (DoorTerm).
       float u_best = kDoorTermMax;
