@@ -638,9 +638,8 @@ void DoorParticleFilter::OnWeighted(const LaserScan& scan, const Pose2& robot_T_
   }
   const Pose2& mount = robot_T_laser;
   const double mount_c = std::cos(mount.theta), mount_s = std::sin(mount.theta);
-  pool().ParallelFor(n, [&](int begin, int end) {
+  if (!looked_for.empty()) pool().ParallelFor(n, [&](int begin, int end) {
     for (int i = begin; i < end; ++i) {
-      if (looked_for.empty()) break;
       const double c = cos_theta_[i], s = sin_theta_[i];
       const LaserFrame frame(Pose2(p_.x[i] + c * mount.x - s * mount.y,
                                    p_.y[i] + s * mount.x + c * mount.y, p_.theta[i] + mount.theta),

@@ -2,6 +2,7 @@
 #define DOORNAV_LOCALIZATION_DOOR_FILTER_H_
 
 #include <algorithm>
+#include <cstdint>
 #include <vector>
 
 #include "core/door.h"
