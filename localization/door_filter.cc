@@ -18,21 +18,18 @@ DoorParticleFilter::DoorParticleFilter(const OccupancyGrid& static_grid, std::ve
       options_(options),
       extractor_(options.lines) {
   BuildDoorGrid();
-  {
-    const LikelihoodFieldOptions& fo = mcl.field;
-    const double floor = std::exp(field().LogLikelihoodOfDistance(1e9));
-    door_term_.resize(kDoorTermSteps + 1);
-    for (int i = 0; i <= kDoorTermSteps; ++i) {
-      const double u = kDoorTermMax * i / kDoorTermSteps;
-      door_term_[i] = static_cast<float>(std::log(fo.z_hit * std::exp(-u) + floor));
-    }
+  // The door term's table: LikelihoodField::LogLikelihoodOfDistance's model
+  // as a function of u = q (its floor taken from the field itself).
+  const double floor = std::exp(field().LogLikelihoodOfDistance(1e9));
+  door_term_.resize(kDoorTermSteps + 1);
+  for (int i = 0; i <= kDoorTermSteps; ++i) {
+    const double u = kDoorTermMax * i / kDoorTermSteps;
+    door_term_[i] = static_cast<float>(std::log(mcl.field.z_hit * std::exp(-u) + floor));
   }
   door_estimates_.resize(doors_.size());
   ref_angle_.assign(doors_.size(), 0.0);
   ref_dir_.resize(doors_.size());
-  for (int k = 0; k < num_doors(); ++k) {
-    ref_dir_[k] = Vec2(std::cos(doors_[k].closed_heading_rad), std::sin(doors_[k].closed_heading_rad));
-  }
+  for (int k = 0; k < num_doors(); ++k) ref_dir_[k] = LeafDirection(k, 0.0);
   const size_t cap = static_cast<size_t>(std::max(mcl.max_particles, mcl.min_particles));
   mean_.reserve(cap * doors_.size());
   var_.reserve(cap * doors_.size());
