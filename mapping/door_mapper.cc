@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include <Eigen/LU>
+#include <opencv2/imgproc.hpp>
 
 #include "core/geometry.h"
 
@@ -59,6 +60,11 @@ DoorMapper::DoorMapper(const Vec2& min_corner, const Vec2& max_corner, const Map
   sum_x_.assign(n, 0.0f);
   sum_y_.assign(n, 0.0f);
   hits_.assign(n, 0);
+  if (options.two_pass && (options.match_window_m > 0 || options.match_window_rad > 0)) {
+    ref_width_ = static_cast<int>(std::ceil(grid_.width() * options.resolution_m / options.match_resolution_m));
+    ref_height_ = static_cast<int>(std::ceil(grid_.height() * options.resolution_m / options.match_resolution_m));
+    reference_hits_.assign(static_cast<size_t>(ref_width_) * ref_height_, 0.0f);
+  }
 }
 
 void DoorMapper::UpdateCell(int i, float delta, std::vector<int>* went_low) {
@@ -120,6 +126,11 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
       continue;
     }
     UpdateCell(i, hit, &went_low);
+    if (!second_pass_ && !reference_hits_.empty()) {
+      const int fx = static_cast<int>(std::floor((e.x() - grid_.origin().x) / options_.match_resolution_m));
+      const int fy = static_cast<int>(std::floor((e.y() - grid_.origin().y) / options_.match_resolution_m));
+      if (fx >= 0 && fy >= 0 && fx < ref_width_ && fy < ref_height_) reference_hits_[static_cast<size_t>(fy) * ref_width_ + fx] += 1.0f;
+    }
     sum_x_[i] += static_cast<float>(e.x());
     sum_y_[i] += static_cast<float>(e.y());
     if (hits_[i] < 65535) ++hits_[i];
@@ -181,53 +192,74 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
 
 Pose2 DoorMapper::Register(const Pose2& guess, const LaserScan& scan) const {
   // Correlative search (Olson 2009, without the multi-resolution part) over
-  // a small window: the score of a pose is the sum over its end points of
-  // log(1 + the first pass's hits) in the cells they mark. With noisy poses
-  // the first pass's hits pile up around each surface, most at its middle.
-  // Only a clear gain over the guess moves it.
+  // a small window, then a local refinement at finer steps: the score of a
+  // pose is the sum over its end points of the reference (log(1 + the first
+  // pass's hits), blurred) interpolated where they fall. With noisy poses the
+  // first pass's hits pile up around each surface, most at its middle. Only
+  // a clear gain over the guess moves it.
   const int n = scan.size();
   const int stride = std::max(1, n / std::max(1, options_.match_beams));
   std::vector<Vec2> pts;
   for (int b = 0; b < n; b += stride) {
     if (!scan.IsValid(b) || scan.IsMaxRange(b) || scan.ranges_m[b] > options_.max_mark_range_m) continue;
-    const double r = scan.ranges_m[b] + options_.mark_depth_m, a = scan.BeamAngle(b);
+    const double r = scan.ranges_m[b], a = scan.BeamAngle(b);
     pts.emplace_back(r * std::cos(a), r * std::sin(a));
   }
   if (pts.size() < 10) return guess;
+  const int w = ref_width_, h = ref_height_;
+  const double inv_res = 1.0 / options_.match_resolution_m;
+  const double ox = grid_.origin().x, oy = grid_.origin().y;
   auto score = [&](const Pose2& p) {
     const double c = std::cos(p.theta), sn = std::sin(p.theta);
     double sum = 0.0;
     for (const Vec2& q : pts) {
-      const CellIndex cell = grid_.WorldToCell(Vec2(p.x + c * q.x() - sn * q.y(), p.y + sn * q.x() + c * q.y()));
-      if (grid_.InBounds(cell)) sum += reference_hits_[grid_.Index(cell)];
+      // Cell coordinates with cell centres at integers.
+      const double fx = (p.x + c * q.x() - sn * q.y() - ox) * inv_res - 0.5;
+      const double fy = (p.y + sn * q.x() + c * q.y() - oy) * inv_res - 0.5;
+      const int x0 = static_cast<int>(std::floor(fx)), y0 = static_cast<int>(std::floor(fy));
+      if (x0 < 0 || y0 < 0 || x0 + 1 >= w || y0 + 1 >= h) continue;
+      const double tx = fx - x0, ty = fy - y0;
+      const float* row = &reference_hits_[static_cast<size_t>(y0) * w + x0];
+      sum += (1 - ty) * ((1 - tx) * row[0] + tx * row[1]) + ty * ((1 - tx) * row[w] + tx * row[w + 1]);
     }
     return sum;
   };
   const double base = score(guess);
-  double best = base + options_.match_min_gain * pts.size();
+  double best = base;
   Pose2 best_pose = guess;
-  const int nxy = static_cast<int>(std::round(options_.match_window_m / options_.match_step_m));
-  const int nth = static_cast<int>(std::round(options_.match_window_rad / options_.match_step_rad));
-  for (int it = -nth; it <= nth; ++it) {
-    for (int ix = -nxy; ix <= nxy; ++ix) {
-      for (int iy = -nxy; iy <= nxy; ++iy) {
-        const Pose2 p(guess.x + ix * options_.match_step_m, guess.y + iy * options_.match_step_m,
-                      NormalizeAngle(guess.theta + it * options_.match_step_rad));
-        const double v = score(p);
-        if (v > best) {
-          best = v;
-          best_pose = p;
+  auto search = [&](const Pose2& centre, int nxy, double step_m, int nth, double step_rad) {
+    for (int it = -nth; it <= nth; ++it) {
+      for (int ix = -nxy; ix <= nxy; ++ix) {
+        for (int iy = -nxy; iy <= nxy; ++iy) {
+          const Pose2 p(centre.x + ix * step_m, centre.y + iy * step_m,
+                        NormalizeAngle(centre.theta + it * step_rad));
+          const double v = score(p);
+          if (v > best) {
+            best = v;
+            best_pose = p;
+          }
         }
       }
     }
+  };
+  search(guess, static_cast<int>(std::round(options_.match_window_m / options_.match_step_m)), options_.match_step_m,
+         static_cast<int>(std::round(options_.match_window_rad / options_.match_step_rad)), options_.match_step_rad);
+  double step_m = options_.match_step_m, step_rad = options_.match_step_rad;
+  for (int k = 0; k < options_.match_refinements; ++k) {
+    step_m *= 0.5;
+    step_rad *= 0.5;
+    search(best_pose, 1, step_m, 1, step_rad);
   }
-  return best_pose;
+  return best > base + options_.match_min_gain * pts.size() ? best_pose : guess;
 }
 
 void DoorMapper::StartSecondPass() {
   if (options_.match_window_m > 0 || options_.match_window_rad > 0) {
-    reference_hits_.resize(hits_.size());
-    for (size_t i = 0; i < hits_.size(); ++i) reference_hits_[i] = std::log1p(static_cast<float>(hits_[i]));
+    cv::Mat ref(ref_height_, ref_width_, CV_32F);
+    for (size_t i = 0; i < reference_hits_.size(); ++i) ref.at<float>(static_cast<int>(i)) = std::log1p(reference_hits_[i]);
+    const double blur = options_.match_blur_m / options_.match_resolution_m;
+    if (blur > 0) cv::GaussianBlur(ref, ref, cv::Size(0, 0), blur);
+    reference_hits_.assign(ref.begin<float>(), ref.end<float>());
   }
   for (uint8_t& f : flags_) f &= kTransient;  // (crossing is learnt again)
   std::fill(sum_x_.begin(), sum_x_.end(), 0.0f);

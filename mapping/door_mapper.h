@@ -47,7 +47,11 @@ struct MapperOptions {
   // Candidate lines, Eq. (2): point pairs farther apart than delta.
   double min_line_m = 0.3;
   // A cluster whose candidate lines differ by more than this is no line.
-  double max_line_angle_rad = 0.25;
+  // Pairs just over min_line_m apart with 2 cm of noise at each end differ
+  // by up to 2 atan(0.04 / 0.3) = 0.26 rad: a leaf seen over little more
+  // than leaf_min_m (through a doorway, or half of it beside the robot)
+  // needs that much.
+  double max_line_angle_rad = 0.3;
   int min_cluster_points = 6;
   // Potential door leaves: mean segments with length in [lambda_min, lambda_max].
   double leaf_min_m = 0.5;
@@ -123,16 +127,26 @@ struct MapperOptions {
   // counted behind the hinge and past the free end, DoorMapper::ClosedScore).
   double closed_score_margin = 4.0;
   // Beyond the paper, in the second pass (MapAll): every pose is refined by
-  // matching its scan to where the first pass's returns piled up (a
-  // correlative search over +-window in steps), as a mapper does whose poses
-  // carry registration error. The refined pose must beat the given one by
-  // match_min_gain per beam used (match_beams of them). 0 windows turn it off.
+  // matching its scan to where the first pass's returns piled up, as a mapper
+  // does whose poses carry registration error. The reference is the first
+  // pass's raw end points counted on a finer grid (match_resolution_m; a
+  // 5 cm cell would pull every surface to its cell's centre), log(1 + count),
+  // blurred by a Gaussian of match_blur_m and read between cell centres
+  // (bilinear), so its peak is the middle of each pile. A correlative search
+  // over +-window in steps (match_beams beams) is refined match_refinements
+  // times at half the steps (1 cm, 0.0011 rad after two). The refined pose
+  // must beat the given one by match_min_gain per beam used: with exact
+  // poses (no noise) nothing moves, so the noise-free maps are as before.
+  // 0 windows turn registration off.
   double match_window_m = 0.04;
   double match_step_m = 0.02;
   double match_window_rad = 0.0175;
   double match_step_rad = 0.0044;
   int match_beams = 60;
-  double match_min_gain = 0.5;
+  double match_min_gain = 0.1;
+  double match_resolution_m = 0.02;
+  double match_blur_m = 0.02;
+  int match_refinements = 2;
   // Registration error to mimic: Gaussian noise added to every pose.
   double pose_noise_xy_m = 0.0;
   double pose_noise_theta_rad = 0.0;
@@ -212,7 +226,8 @@ class DoorMapper {
   std::vector<LeafCandidate> wall_segments_;  // longer edges (walls; closed flush doors)
   std::vector<std::pair<Vec2, int>> freed_;  // point, scan
   bool second_pass_ = false;
-  std::vector<float> reference_hits_;  // log(1 + first pass's hits), for Register
+  std::vector<float> reference_hits_;  // the first pass's end points per fine cell; then log(1 + them), blurred
+  int ref_width_ = 0, ref_height_ = 0;
   std::mt19937_64 rng_;
   MapperStats stats_;
 };

@@ -78,12 +78,16 @@ MappingEvaluation Evaluate(const DoorMap& dm, const Scenario& s, const Occupancy
     e.length_error_m /= e.matched;
     e.range_error_rad /= e.matched;
   }
-  // The true static map of this log: the map's walls, and the leaves of the
-  // doors that never moved distinguishably in it (to a mapper they are walls).
-  std::vector<Segment> static_leaves;
+  // The true static map of this log: the map's walls, the leaves of the
+  // doors that never moved distinguishably in it (to a mapper they are
+  // walls), and every door's hinge (the leaf covers it at any angle; the
+  // mapper keeps hinge cells occupied, as it should).
+  std::vector<Segment> static_parts;
   for (size_t k = 0; k < s.doors.size(); ++k) {
+    const Door& d = s.doors[k].door;
+    static_parts.push_back({d.hinge, d.hinge});
     if (e.doors[k].detectable) continue;
-    for (double a = lo[k]; a <= hi[k] + 1e-9; a += 0.02) static_leaves.push_back(s.doors[k].door.Leaf(a));
+    for (double a = lo[k]; a <= hi[k] + 1e-9; a += 0.02) static_parts.push_back(d.Leaf(a));
   }
   long occupied = 0, spurious = 0;
   for (int y = 0; y < dm.grid.height(); ++y) {
@@ -92,11 +96,11 @@ MappingEvaluation Evaluate(const DoorMap& dm, const Scenario& s, const Occupancy
       ++occupied;
       const Vec2 p = dm.grid.CellToWorld({x, y});
       if (truth_grid.StateAt(p) != CellState::kFree) continue;
-      bool on_static_leaf = false;
-      for (const Segment& leaf : static_leaves) {
-        on_static_leaf = on_static_leaf || PointSegmentDistance(p, leaf) < 1.5 * dm.grid.resolution();
+      bool on_static_part = false;
+      for (const Segment& part : static_parts) {
+        on_static_part = on_static_part || PointSegmentDistance(p, part) < 1.5 * dm.grid.resolution();
       }
-      spurious += !on_static_leaf;
+      spurious += !on_static_part;
     }
   }
   e.spurious_occupied_fraction = occupied ? static_cast<double>(spurious) / occupied : 0.0;
