@@ -16,6 +16,7 @@ constexpr uint8_t kTransient = 1, kSeenOccupied = 2, kReported = 4, kCrossed = 8
 
 // Visits the cells a segment passes through, from `a`'s cell to `b`'s cell
 // (Amanatides & Woo 1987); `last` says whether b's own cell is visited.
+// visit(index) returns whether to go on.
 template <typename Visit>
 void Traverse(const OccupancyGrid& g, const Vec2& a, const Vec2& b, bool last, const Visit& visit) {
   const double res = g.resolution();
@@ -33,7 +34,7 @@ void Traverse(const OccupancyGrid& g, const Vec2& a, const Vec2& b, bool last, c
   for (int i = 0; i <= steps; ++i) {
     const bool is_last = cx == tx && cy == ty;
     if (is_last && !last) return;
-    if (cx >= 0 && cy >= 0 && cx < g.width() && cy < g.height()) visit(cy * g.width() + cx);
+    if (cx >= 0 && cy >= 0 && cx < g.width() && cy < g.height() && !visit(cy * g.width() + cx)) return;
     if (is_last) return;
     if (t_x < t_y) {
       t_x += inv_x;
@@ -105,7 +106,14 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
       const double a = map_T_laser.theta + scan.BeamAngle(b);
       const double reach = too_far ? options_.max_mark_range_m : std::min(options_.max_range_clear_m, scan.range_max_m);
       const Vec2 end = origin + reach * Vec2(std::cos(a), std::sin(a));
-      Traverse(grid_, origin, end, true, [&](int i) { UpdateCell(i, miss, &went_low); });
+      // A max-range reading is weak evidence (dark or glossy surfaces return
+      // nothing): it clears up to the first cell the grid holds occupied and
+      // not through it. A return from too far did pass every cell.
+      Traverse(grid_, origin, end, true, [&](int i) {
+        if (!too_far && grid_.log_odds(i) > 0.0f) return false;
+        UpdateCell(i, miss, &went_low);
+        return true;
+      });
       continue;
     }
     if (!scan.IsValid(b)) continue;
@@ -115,7 +123,10 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
     const Vec2 along = (e - origin).normalized();
     const CellIndex c = grid_.WorldToCell(e + options_.mark_depth_m * along);
     // The free space the beam crossed is cleared either way.
-    Traverse(grid_, origin, e, false, [&](int i) { UpdateCell(i, miss, &went_low); });
+    Traverse(grid_, origin, e, false, [&](int i) {
+      UpdateCell(i, miss, &went_low);
+      return true;
+    });
     if (!grid_.InBounds(c)) continue;
     const int i = grid_.Index(c);
     if (flags_[i] & kTransient) {

@@ -35,7 +35,10 @@ struct MapperOptions {
   // number less than this fraction of a neighbour's (stray end points behind
   // a wall); 0 keeps them.
   double stray_hit_ratio = 0.25;
-  // Max-range beams clear this far, and never mark.
+  // Max-range beams clear this far, and never mark; they stop at the first
+  // cell the grid holds occupied (no return is weak evidence: dark or glossy
+  // surfaces return nothing, and on FR079 such beams cleared the walls of
+  // rooms seen from the corridor, so 90 % of the returns inside were dynamic).
   double max_range_clear_m = 10.0;
   // Transient: the cell's occupancy probability once fell below this, with
   // all 8 neighbours below it too (registration errors near walls do not

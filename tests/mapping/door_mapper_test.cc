@@ -91,6 +91,32 @@ TEST(DoorMapperTest, MeasurementsInTransientCellsAreDynamicAndDoNotMark) {
   EXPECT_EQ(m.grid().State(m.grid().WorldToCell({2.02, 2.0})), CellState::kFree);
 }
 
+TEST(DoorMapperTest, MaxRangeBeamsClearUpToAKnownWallButNotThroughIt) {
+  // A wall at x = 3.5 is mapped; then its beams return nothing (a dark
+  // surface): they clear the room in front of it, the wall stays.
+  DoorMapper m(Vec2(0, 0), Vec2(6, 4));
+  LaserScan scan;
+  scan.angle_min_rad = -0.2;
+  scan.angle_increment_rad = 0.4 / 20;
+  scan.range_max_m = 30.0;
+  const Pose2 laser(0.5, 2.01, 0.0);
+  scan.ranges_m.resize(21);
+  for (int i = 0; i < 21; ++i) scan.ranges_m[i] = static_cast<float>(3.0 / std::cos(scan.BeamAngle(i)));
+  for (int k = 0; k < 5; ++k) m.AddScan(laser, scan);
+  // On the middle beam's row of cells.
+  const Vec2 wall(3.52, 2.01), behind(4.5, 2.01), room(2.0, 2.01);
+  ASSERT_EQ(m.grid().StateAt(wall), CellState::kOccupied);
+  std::fill(scan.ranges_m.begin(), scan.ranges_m.end(), 30.0f);
+  for (int k = 0; k < 20; ++k) m.AddScan(laser, scan);
+  EXPECT_EQ(m.grid().StateAt(wall), CellState::kOccupied);
+  EXPECT_EQ(m.grid().StateAt(behind), CellState::kUnknown);
+  EXPECT_EQ(m.grid().StateAt(room), CellState::kFree);
+  // Without the wall they clear (up to max_range_clear_m).
+  DoorMapper empty(Vec2(0, 0), Vec2(6, 4));
+  for (int k = 0; k < 5; ++k) empty.AddScan(laser, scan);
+  EXPECT_EQ(empty.grid().StateAt(behind), CellState::kFree);
+}
+
 TEST(DoorMapperTest, StaticWorldWithAWalkingPersonMapsCleanlyAndHasNoDoors) {
   Scenario s = LoadScenario(SourcePath("maps/corridor-closed.scenario.json"));
   s.doors.clear();
