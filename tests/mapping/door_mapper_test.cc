@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <nlohmann/json.hpp>
 
 #include "core/door_map_io.h"
@@ -290,6 +292,21 @@ TEST(DoorMapperTest, MappingRunFindsADoorThatMovedInViewAndNoFalseDoors) {
   }
   EXPECT_EQ(matched, 1);
   EXPECT_EQ(false_doors, 0);
+}
+
+TEST(DoorMapperTest, TheRealFr079LogMapsWithItsWalls) {
+  // FR079's walls were worn away (1,210 occupied cells) while max-range
+  // beams (2 % of them read 81.9 m) cleared through them; now 7,330.
+  const std::string log =
+      std::string(DOORNAV_SHARED_DATA_DIR) + "/carmen_corrected_ple/freiburg-079-corrected.log.gz";
+  if (!std::filesystem::exists(log)) GTEST_SKIP() << "shared data not present";
+  const std::string out = ::testing::TempDir() + "doornav_fr079/m";
+  const auto r = RunDoornav("map " + log + " --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const RosMap map = LoadRosMap(out + ".yaml");
+  long occupied = 0;
+  for (int i = 0; i < map.grid.width() * map.grid.height(); ++i) occupied += map.grid.State(i) == CellState::kOccupied;
+  EXPECT_GT(occupied, 6000);
 }
 
 TEST(DoorMapperTest, MapCommandWritesLoadableFilesAndAReport) {
