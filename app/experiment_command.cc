@@ -105,6 +105,10 @@ struct ExperimentArgs {
   // the wider model widens the basin around the truth that a uniform set of
   // particles must land in.
   double global_sigma_hit_m = 0.2;
+  // Global localization: the floor of both filters' KLD-adapted particle
+  // count (tracking uses 500). With 500, a cloud that has shrunk onto one
+  // wrong hypothesis after a few scans has too few particles to escape it.
+  int global_min_particles = 1000;
   std::string json;
   int workers = 0;
 };
@@ -242,6 +246,7 @@ nlohmann::json Global(const ExperimentArgs& args, const fs::path& dir, std::stri
     o.mcl.threads = 1;
     o.mcl.augmented = !args.no_recovery;
     o.mcl.field.sigma_hit_m = args.global_sigma_hit_m;
+    o.mcl.min_particles = args.global_min_particles;
     const Scenario& s = scenarios[j.config];
     j.result = navigation::RunLocalization(s, grids[j.config], s.DoorGeometry(), o,
                                            s.seed + 7919ULL * j.run + j.count);
@@ -300,7 +305,9 @@ nlohmann::json Global(const ExperimentArgs& args, const fs::path& dir, std::stri
                "uniform particles are injected while the scan likelihood is below its long-term "
                "average); `--no-recovery` runs them without.\n\n";
   *md += fmt::format("End-point model sigma_hit {:.2f} m for both filters (`--sigma-hit`; tracking "
-                     "uses 0.1 m).\n\n", args.global_sigma_hit_m);
+                     "uses 0.1 m). The particle count starts at the given number and is KLD-adapted "
+                     "(as in the paper) down to {} at least (`--min-particles`; tracking uses 500).\n\n",
+                     args.global_sigma_hit_m, args.global_min_particles);
   // The verdict, from the figures: the paper's claim is that the door-aware
   // filter localizes robustly with partly open doors at 5,000 particles where
   // MCL needs far more.
@@ -442,7 +449,9 @@ int RunExperiment(const ExperimentArgs& args) {
                    " --out " + args.out + " --runs " + std::to_string(args.runs) +
                    (args.quick ? " --quick" : "") +
                    (args.no_recovery ? " --no-recovery" : "") +
-                   (args.kind == "global" ? fmt::format(" --sigma-hit {:.2f}", args.global_sigma_hit_m) : "") +
+                   (args.kind == "global" ? fmt::format(" --sigma-hit {:.2f} --min-particles {}",
+                                                        args.global_sigma_hit_m, args.global_min_particles)
+                                          : "") +
                    "`, " + std::to_string(Workers(args)) +
                    " worker threads.\n\n";
   nlohmann::json summary;
@@ -484,6 +493,9 @@ void AddExperimentCommand(CLI::App* app, Runner* run) {
   sub->add_option("--sigma-hit", args->global_sigma_hit_m,
                   "global: end-point model sigma_hit for both filters (m, default 0.2)")
       ->check(CLI::Range(0.01, 2.0));
+  sub->add_option("--min-particles", args->global_min_particles,
+                  "global: floor of both filters' KLD-adapted particle count (default 1000)")
+      ->check(CLI::Range(1, 1000000));
   sub->add_option("--workers", args->workers, "Runs in parallel (default: the machine's cores)");
   sub->add_option("--json", args->json, "Write a JSON summary here");
   sub->callback([run, args] { *run = [args] { return RunExperiment(*args); }; });

@@ -24,6 +24,7 @@ struct LocalizeArgs {
   std::string json;
   std::string trace;
   int particles = 5000;
+  int min_particles = 500;
   bool fixed = false;
   bool global = false;
   bool augmented = false;
@@ -55,6 +56,7 @@ int RunLocalize(const LocalizeArgs& args) {
   options.method = args.method == "doors" ? navigation::LocalizationMethod::kDoors
                                           : navigation::LocalizationMethod::kMcl;
   options.particles = args.particles;
+  options.mcl.min_particles = args.min_particles;
   options.fixed = args.fixed;
   options.global = args.global;
   options.mcl.beams = args.beams;
@@ -119,6 +121,7 @@ int RunLocalize(const LocalizeArgs& args) {
   nlohmann::json report = {{"scenario", args.scenario},
                            {"method", args.method},
                            {"particles", args.particles},
+                           {"min_particles", std::min(args.min_particles, args.particles)},
                            {"fixed", args.fixed},
                            {"global", args.global},
                            {"augmented", args.augmented},
@@ -165,6 +168,9 @@ void AddLocalizeCommand(CLI::App* app, Runner* run) {
       ->check(CLI::IsMember({"mcl", "doors"}));
   sub->add_option("--particles", args->particles, "Initial and maximum particle count")
       ->check(CLI::Range(10, 1000000));
+  sub->add_option("--min-particles", args->min_particles,
+                  "Floor of the KLD-adapted particle count (default 500; at most --particles)")
+      ->check(CLI::Range(1, 1000000));
   sub->add_flag("--fixed", args->fixed, "Keep the particle count fixed (no KLD adaptation)");
   sub->add_flag("--global", args->global, "Start from a uniform particle set (global localization)");
   sub->add_flag("--augmented", args->augmented,

@@ -62,12 +62,19 @@ TEST_F(CliFilesTest, GlobalLocalizationWithRecoveryReportsItsSettingsAndRuns) {
   const std::string json = Path("g.json");
   const auto r = RunDoornav(std::string("localize ") + DOORNAV_SOURCE_DIR +
                             "/maps/corridor-partial.scenario.json --method doors --global --augmented "
-                            "--sigma-hit 0.2 --particles 2000 --runs 3 --seed 100 --json " + json);
+                            "--sigma-hit 0.2 --particles 2000 --min-particles 1000 --runs 3 --seed 100 "
+                            "--json " + json);
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = nlohmann::json::parse(ReadFile(json));
   EXPECT_TRUE(j["augmented"].get<bool>());
   EXPECT_DOUBLE_EQ(j["sigma_hit_m"].get<double>(), 0.2);
+  EXPECT_EQ(j["min_particles"].get<int>(), 1000);
   ASSERT_EQ(j["per_run"].size(), 3u);
+  // KLD adaptation shrinks the set from 2,000, never below the floor.
+  for (const auto& run : j["per_run"]) {
+    EXPECT_GE(run["particles_mean"].get<double>(), 1000.0) << run.dump();
+    EXPECT_LT(run["particles_mean"].get<double>(), 2000.0) << run.dump();
+  }
   // The success rate is the share of runs localized, and a localized run
   // ends converged within 0.3 m of the truth.
   int localized = 0;
