@@ -387,6 +387,9 @@ nlohmann::json Mapping(const ExperimentArgs& /*args*/, const fs::path& dir, std:
   std::string csv = "world,noise_xy_m,noise_theta_rad,detectable,matched,missed,false_doors,hinge_error_m,length_error_m,spurious\n";
   int all_missed = 0, all_false = 0;
   double worst_clean = 0.0, worst_noisy = 0.0;
+  // The table's errors are means over the matched doors: the worst door too.
+  double worst_hinge = 0.0, worst_length = 0.0;
+  std::string worst_hinge_door, worst_length_door;
   for (const std::string world : {"corridor-mapping", "office-mapping"}) {
   const Scenario s = LoadScenario(Shipped("maps/" + world + ".scenario.json"));
   const RosMap truth = LoadRosMap(s.map_file);
@@ -409,6 +412,18 @@ nlohmann::json Mapping(const ExperimentArgs& /*args*/, const fs::path& dir, std:
     (noisy ? worst_noisy : worst_clean) = std::max(noisy ? worst_noisy : worst_clean, ev.spurious_occupied_fraction);
     const double hinge = ev.hinge_error_m, length = ev.length_error_m;
     const double frac = ev.spurious_occupied_fraction;
+    for (const mapping::DoorRow& d : ev.doors) {
+      if (d.found.empty()) continue;
+      const std::string where = world + " " + d.id + (noisy ? " with pose noise" : "");
+      if (d.hinge_error_m > worst_hinge) {
+        worst_hinge = d.hinge_error_m;
+        worst_hinge_door = where;
+      }
+      if (d.length_error_m > worst_length) {
+        worst_length = d.length_error_m;
+        worst_length_door = where;
+      }
+    }
     char row[256];
     std::snprintf(row, sizeof(row), "| %s | %s | %d | %d | %d | %d | %.3f m | %.3f m | %.1f %% |\n",
                   world.c_str(), noisy ? "2 cm, 0.5°" : "none", detectable, matched, missed, false_doors,
@@ -429,14 +444,13 @@ nlohmann::json Mapping(const ExperimentArgs& /*args*/, const fs::path& dir, std:
   }
   }
   WriteText(dir / "mapping.csv", csv);
-  char verdict[512];
-  std::snprintf(verdict, sizeof(verdict),
-                "\nPaper: every door seen at two distinguishable angles is discovered. Ours: %d detectable "
-                "door%s missed and %d false door%s over the four runs; spurious occupied cells at most "
-                "%.1f %% without pose noise and %.1f %% with it (target 1 %%).\n\n",
-                all_missed, all_missed == 1 ? "" : "s", all_false, all_false == 1 ? "" : "s", 100 * worst_clean,
-                100 * worst_noisy);
-  *md += verdict;
+  *md += fmt::format(
+      "\nPaper: every door seen at two distinguishable angles is discovered. Ours: {} detectable "
+      "door{} missed and {} false door{} over the four runs; spurious occupied cells at most "
+      "{:.1f} % without pose noise and {:.1f} % with it (target 1 %). Worst door: hinge {:.3f} m "
+      "({}), length {:.3f} m ({}) (target 0.05 m).\n\n",
+      all_missed, all_missed == 1 ? "" : "s", all_false, all_false == 1 ? "" : "s", 100 * worst_clean,
+      100 * worst_noisy, worst_hinge, worst_hinge_door, worst_length, worst_length_door);
   *md += "![corridor](mapping_corridor-mapping.png)\n![office](mapping_office-mapping.png)\n\n";
   return summary;
 }
