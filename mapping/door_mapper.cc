@@ -96,7 +96,7 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
   // pass's returns piled up.
   if (second_pass_ && !reference_hits_.empty()) map_T_laser = Register(map_T_laser, scan);
   const Vec2 origin = map_T_laser.translation();
-  std::vector<Vec2> dynamic;
+  std::vector<Vec2> dynamic, returns;
   std::vector<int> went_low;
   const float hit = static_cast<float>(options_.hit_log_odds);
   const float miss = static_cast<float>(options_.miss_log_odds);
@@ -118,6 +118,7 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
     }
     if (!scan.IsValid(b)) continue;
     const Vec2 e = scan.Endpoint(b, map_T_laser);
+    returns.push_back(e);
     // A return marks the cell just beyond the surface it came from: an
     // endpoint on a wall face belongs to the wall.
     const Vec2 along = (e - origin).normalized();
@@ -177,7 +178,7 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
       ++stats_.freed_points;
     }
   }
-  FindLines(dynamic, scan_index, origin);
+  FindLines(dynamic, scan_index, origin, &returns);
   if (options_.use_scan_segments && !second_pass_) {
     std::vector<ScanSegment> segs;
     extractor_.Extract(scan, &segs);
@@ -306,7 +307,8 @@ LeafCandidate DoorMapper::Observed(const Vec2& a, const Vec2& b, int scan, const
   return {a + shift, b + shift, scan};
 }
 
-void DoorMapper::FindLines(const std::vector<Vec2>& points, int scan, const Vec2& origin) {
+void DoorMapper::FindLines(const std::vector<Vec2>& points, int scan, const Vec2& origin,
+                           const std::vector<Vec2>* returns) {
   const int n = static_cast<int>(points.size());
   if (n < options_.min_cluster_points) return;
   // Eq. (1): single-linkage clusters of points closer than eps.
@@ -351,7 +353,7 @@ void DoorMapper::FindLines(const std::vector<Vec2>& points, int scan, const Vec2
     // A non-line object: the largest angle between two of its lines exceeds
     // the threshold.
     if (lines == 0 || hi - lo > options_.max_line_angle_rad) continue;
-    if (longest < options_.leaf_min_m || longest > options_.leaf_max_m) continue;
+    if (longest > options_.leaf_max_m) continue;
     // The mean line segment, with the length of the longest: through the
     // points' centroid along the mean direction, centred on their extent
     // (points crowd at the end nearer the sensor; centred on the centroid
@@ -366,10 +368,51 @@ void DoorMapper::FindLines(const std::vector<Vec2>& points, int scan, const Vec2
       s_lo = std::min(s_lo, s);
       s_hi = std::max(s_hi, s);
     }
+    if (longest < options_.leaf_min_m) {
+      // Too short as seen dynamic. The part of a leaf near its wall lies in
+      // cells whose neighbourhood is not free (a nearly closed leaf's whole
+      // hinge half): the scan's other returns on the line, contiguous with
+      // the dynamic ones, belong to the same board.
+      if (!returns || !ExtendAlong(*returns, centroid, u, &s_lo, &s_hi)) continue;
+      longest = s_hi - s_lo;
+      if (longest < options_.leaf_min_m || longest > options_.leaf_max_m) continue;
+    }
     const Vec2 centre = centroid + 0.5 * (s_lo + s_hi) * u;
     candidates_.push_back(Observed(centre - 0.5 * longest * u, centre + 0.5 * longest * u, scan, origin));
     ++stats_.leaf_candidates;
   }
+}
+
+bool DoorMapper::ExtendAlong(const std::vector<Vec2>& returns, const Vec2& centroid, const Vec2& u,
+                             double* s_lo, double* s_hi) const {
+  std::vector<double> along;
+  for (const Vec2& e : returns) {
+    const Vec2 v = e - centroid;
+    if (std::abs(Cross(u, v)) < options_.extend_line_distance_m) along.push_back(v.dot(u));
+  }
+  std::sort(along.begin(), along.end());
+  const double gap = options_.extend_max_gap_m;
+  const double lo0 = *s_lo, hi0 = *s_hi;
+  for (size_t k = 0; k < along.size(); ++k) {
+    if (along[k] < *s_lo && along[k] >= *s_lo - gap) {
+      // Walk down from the cluster's low end through contiguous returns.
+      for (size_t j = k + 1; j-- > 0;) {
+        if (along[j] < *s_lo - gap) break;
+        *s_lo = std::min(*s_lo, along[j]);
+      }
+      break;
+    }
+  }
+  for (size_t k = along.size(); k-- > 0;) {
+    if (along[k] > *s_hi && along[k] <= *s_hi + gap) {
+      for (size_t j = k; j < along.size(); ++j) {
+        if (along[j] > *s_hi + gap) break;
+        *s_hi = std::max(*s_hi, along[j]);
+      }
+      break;
+    }
+  }
+  return *s_lo < lo0 || *s_hi > hi0;
 }
 
 bool DoorMapper::IsWallPiece(const Vec2& hinge_end, const Vec2& far_end) const {

@@ -56,6 +56,13 @@ struct MapperOptions {
   // needs that much.
   double max_line_angle_rad = 0.3;
   int min_cluster_points = 6;
+  // Beyond the paper: a dynamic line shorter than leaf_min_m is extended over
+  // the same scan's other returns within this distance of its line, while
+  // they follow on with gaps below extend_max_gap_m (the part of a leaf near
+  // its wall lies in cells that never turn transient: their neighbourhood
+  // holds the wall; a nearly closed leaf shows only its far half dynamic).
+  double extend_line_distance_m = 0.03;
+  double extend_max_gap_m = 0.1;
   // Potential door leaves: mean segments with length in [lambda_min, lambda_max].
   double leaf_min_m = 0.5;
   double leaf_max_m = 1.2;
@@ -211,7 +218,15 @@ class DoorMapper {
 
  private:
   void UpdateCell(int index, float delta, std::vector<int>* went_low);
-  void FindLines(const std::vector<Vec2>& points, int scan, const Vec2& origin);
+  // returns: the scan's end points, to extend short dynamic lines (none for
+  // the freed set, which spans scans).
+  void FindLines(const std::vector<Vec2>& points, int scan, const Vec2& origin,
+                 const std::vector<Vec2>* returns = nullptr);
+  // Grows [s_lo, s_hi] (along u from centroid) over the returns within
+  // extend_line_distance_m of the line, contiguous (gaps below
+  // extend_max_gap_m); whether it grew.
+  bool ExtendAlong(const std::vector<Vec2>& returns, const Vec2& centroid, const Vec2& u, double* s_lo,
+                   double* s_hi) const;
   LeafCandidate Observed(const Vec2& a, const Vec2& b, int scan, const Vec2& origin) const;
   double ClosedScore(const Vec2& hinge, double heading, double length) const;
   bool IsWallPiece(const Vec2& hinge_end, const Vec2& far_end) const;

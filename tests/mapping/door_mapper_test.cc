@@ -161,17 +161,11 @@ TEST_P(MappingWorldTest, EveryDetectableDoorMatchedNoFalseDoorErrorsWithinFiveCe
       EXPECT_FALSE(row.found.empty()) << row.id;
     }
     if (row.found.empty()) continue;
-    // Not met, and said so in the README: office's o6 swings from -0.9 to
-    // -0.2 rad as the robot passes it and is then behind the laser; its new
-    // angle is seen over half its length at most, and with pose noise the
-    // only leaf line there is a view in mid-swing (-0.3 rad). Its hinge is
-    // 5.1 cm off, its closed heading 0.31 rad.
-    const bool o6_noisy = row.id == "o6" && GetParam().noise;
-    EXPECT_LE(row.hinge_error_m, o6_noisy ? 0.06 : 0.05) << row.id;
+    EXPECT_LE(row.hinge_error_m, 0.05) << row.id;
     EXPECT_LE(row.length_error_m, 0.05) << row.id;
     EXPECT_LE(row.range_error_rad, 0.1) << row.id;
     // Doors seen only open (d3, d6) too: the closed heading is where the wall lines up.
-    EXPECT_LE(row.closed_heading_error_rad, o6_noisy ? 0.35 : 0.1) << row.id;
+    EXPECT_LE(row.closed_heading_error_rad, 0.1) << row.id;
   }
   EXPECT_LE(w.eval.spurious_occupied_fraction, 0.01);
 }
@@ -234,6 +228,33 @@ TEST(DoorMapperTest, HingeCellsAreNotSpuriousButCellsBesideThemAre) {
   ASSERT_EQ(s.doors[0].angle_rad, 0.0);
   EXPECT_GT(spurious_with(d1.hinge + 0.15 * Vec2(-std::sin(d1.closed_heading_rad), std::cos(d1.closed_heading_rad))),
             0.0);
+}
+
+TEST(DoorMapperTest, ANearlyClosedLeafIsFoundFromItsDynamicFarHalfExtendedToTheHinge) {
+  // office's o6 swings from -0.9 to -0.2 rad as the robot passes it and is
+  // then behind the laser: at -0.2 only the far half of what the scans show
+  // is dynamic (the hinge half lies in cells beside the wall, never
+  // transient), 0.42-0.48 m, under the 0.5 m a leaf needs. Extended over the
+  // scan's other returns on its line it is a leaf, and the door is found.
+  MapperOptions noisy;
+  noisy.pose_noise_xy_m = 0.02;
+  noisy.pose_noise_theta_rad = 0.0087;
+  MapperOptions unextended = noisy;
+  unextended.extend_line_distance_m = 0.0;
+  for (const auto& [o, expect_found] : {std::pair{noisy, true}, std::pair{unextended, false}}) {
+    const MappedWorld w = MapWorld("maps/office-mapping.scenario.json", o);
+    const DoorRow& o6 = w.eval.doors[5];
+    ASSERT_EQ(o6.id, "o6");
+    ASSERT_TRUE(o6.detectable);
+    if (!expect_found) {
+      // Without the extension o6 is found only from a view in mid-swing, if at all.
+      EXPECT_TRUE(o6.found.empty() || o6.hinge_error_m > 0.03) << o6.hinge_error_m;
+      continue;
+    }
+    ASSERT_FALSE(o6.found.empty());
+    EXPECT_LT(o6.hinge_error_m, 0.02);
+    EXPECT_LT(o6.closed_heading_error_rad, 0.05);
+  }
 }
 
 TEST(DoorMapperTest, DetectableMeansTheScansShowTheLeafAtTwoAngles) {
