@@ -393,24 +393,14 @@ bool DoorMapper::ExtendAlong(const std::vector<Vec2>& returns, const Vec2& centr
   std::sort(along.begin(), along.end());
   const double gap = options_.extend_max_gap_m;
   const double lo0 = *s_lo, hi0 = *s_hi;
-  for (size_t k = 0; k < along.size(); ++k) {
-    if (along[k] < *s_lo && along[k] >= *s_lo - gap) {
-      // Walk down from the cluster's low end through contiguous returns.
-      for (size_t j = k + 1; j-- > 0;) {
-        if (along[j] < *s_lo - gap) break;
-        *s_lo = std::min(*s_lo, along[j]);
-      }
-      break;
-    }
+  // Down from the low end and up from the high end, each return within gap
+  // of the last one taken.
+  for (auto k = std::lower_bound(along.begin(), along.end(), lo0); k != along.begin();) {
+    if (*--k < *s_lo - gap) break;
+    *s_lo = *k;
   }
-  for (size_t k = along.size(); k-- > 0;) {
-    if (along[k] > *s_hi && along[k] <= *s_hi + gap) {
-      for (size_t j = k; j < along.size(); ++j) {
-        if (along[j] > *s_hi + gap) break;
-        *s_hi = std::max(*s_hi, along[j]);
-      }
-      break;
-    }
+  for (auto k = std::upper_bound(along.begin(), along.end(), hi0); k != along.end() && *k <= *s_hi + gap; ++k) {
+    *s_hi = *k;
   }
   return *s_lo < lo0 || *s_hi > hi0;
 }
