@@ -21,11 +21,18 @@ MappingEvaluation Evaluate(const DoorMap& dm, const Scenario& s, const Occupancy
       for (size_t k = 0; k < s.doors.size(); ++k) {
         if (s.doors[k].door.id != id) continue;
         const Segment leaf = s.doors[k].door.Leaf(a);
+        const Vec2 u = (leaf.b - leaf.a).normalized();
         int on_leaf = 0;
-        for (int b = 0; b < r.scan.size() && on_leaf < kSeenBeams; ++b) {
-          on_leaf += r.scan.IsValid(b) && PointSegmentDistance(r.scan.Endpoint(b, laser), leaf) < kSeenDistanceM;
+        double t_lo = 1e9, t_hi = -1e9;  // the part of the leaf they cover
+        for (int b = 0; b < r.scan.size(); ++b) {
+          if (!r.scan.IsValid(b)) continue;
+          const Vec2 e = r.scan.Endpoint(b, laser);
+          if (PointSegmentDistance(e, leaf) >= kSeenDistanceM) continue;
+          ++on_leaf;
+          t_lo = std::min(t_lo, (e - leaf.a).dot(u));
+          t_hi = std::max(t_hi, (e - leaf.a).dot(u));
         }
-        if (on_leaf < kSeenBeams) continue;
+        if (on_leaf < kSeenBeams || t_hi - t_lo < kSeenSpanM) continue;
         lo[k] = std::min(lo[k], a);
         hi[k] = std::max(hi[k], a);
       }

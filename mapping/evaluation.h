@@ -36,9 +36,11 @@ struct MappingEvaluation {
 };
 
 // A leaf counts as seen in a scan when this many beams end within
-// kSeenDistanceM of it.
+// kSeenDistanceM of it, over at least kSeenSpanM of its length (a mapper
+// needs a line that long to call it a leaf: MapperOptions::leaf_min_m).
 inline constexpr int kSeenBeams = 10;
 inline constexpr double kSeenDistanceM = 0.04;
+inline constexpr double kSeenSpanM = 0.5;
 
 // Matching: a true door and a found one whose hinges lie within match_m.
 MappingEvaluation Evaluate(const DoorMap& found, const Scenario& truth, const OccupancyGrid& truth_grid,
