@@ -8,6 +8,7 @@
 
 #include "core/door_map_io.h"
 #include "core/file_util.h"
+#include "core/geometry.h"
 #include "core/ros_map.h"
 #include "core/scenario.h"
 #include "mapping/evaluation.h"
@@ -255,6 +256,41 @@ TEST(DoorMapperTest, ANearlyClosedLeafIsFoundFromItsDynamicFarHalfExtendedToTheH
     EXPECT_LT(o6.hinge_error_m, 0.02);
     EXPECT_LT(o6.closed_heading_error_rad, 0.05);
   }
+}
+
+TEST(DoorMapperTest, ALeafGlimpsedOverLessThanALeafsLengthIsNotSeenAtThatAngle) {
+  // corridor-mapping's d1 (hinge (3, -0.08), 0.9 m) shown by one scan each at
+  // 0 and -1 rad, from above: over its whole length it is detectable; when
+  // the scan at -1 rad covers only 0.3 m of it, that angle was not seen.
+  const Scenario s = LoadScenario(SourcePath("maps/corridor-mapping.scenario.json"));
+  const RosMap truth = LoadRosMap(s.map_file);
+  const Door& d1 = s.doors[0].door;
+  ASSERT_EQ(d1.id, "d1");
+  auto record = [&](double angle, double t0, double t1) {
+    LogRecord r;
+    const Pose2 laser(3.45, 1.0, -M_PI / 2);
+    r.truth = TruthRecord{laser, {{"d1", angle}}};
+    r.scan.angle_min_rad = -M_PI / 2;
+    r.scan.angle_increment_rad = M_PI / 360;
+    r.scan.range_max_m = 30.0;
+    const Segment leaf = d1.Leaf(angle);
+    const Vec2 u = (leaf.b - leaf.a).normalized();
+    const Segment seen{leaf.a + t0 * u, leaf.a + t1 * u};
+    for (int b = 0; b <= 360; ++b) {
+      const double a = laser.theta + r.scan.BeamAngle(b);
+      const Vec2 far = laser.translation() + 30.0 * Vec2(std::cos(a), std::sin(a));
+      const auto hit = SegmentIntersection({laser.translation(), far}, seen);
+      r.scan.ranges_m.push_back(hit ? static_cast<float>((*hit - laser.translation()).norm()) : 30.0f);
+    }
+    return r;
+  };
+  auto detectable = [&](double t0, double t1) {
+    const std::vector<LogRecord> log = {record(0.0, 0.0, 0.9), record(-1.0, t0, t1)};
+    return Evaluate(DoorMap{}, s, truth.grid, log, 0.35).doors[0].detectable;
+  };
+  EXPECT_TRUE(detectable(0.0, 0.9));
+  EXPECT_TRUE(detectable(0.2, 0.8));
+  EXPECT_FALSE(detectable(0.3, 0.6));
 }
 
 TEST(DoorMapperTest, DetectableMeansTheScansShowTheLeafAtTwoAngles) {
