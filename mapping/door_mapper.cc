@@ -266,12 +266,13 @@ Pose2 DoorMapper::Register(const Pose2& guess, const LaserScan& scan) const {
 }
 
 void DoorMapper::StartSecondPass() {
-  if (options_.match_window_m > 0 || options_.match_window_rad > 0) {
-    cv::Mat ref(ref_height_, ref_width_, CV_32F);
-    for (size_t i = 0; i < reference_hits_.size(); ++i) ref.at<float>(static_cast<int>(i)) = std::log1p(reference_hits_[i]);
+  // The registration reference (allocated when registration is on): the
+  // counts become log(1 + count), blurred in place.
+  if (!reference_hits_.empty()) {
+    for (float& v : reference_hits_) v = std::log1p(v);
+    cv::Mat ref(ref_height_, ref_width_, CV_32F, reference_hits_.data());  // a view, no copy
     const double blur = options_.match_blur_m / options_.match_resolution_m;
     if (blur > 0) cv::GaussianBlur(ref, ref, cv::Size(0, 0), blur);
-    reference_hits_.assign(ref.begin<float>(), ref.end<float>());
   }
   for (uint8_t& f : flags_) f &= kTransient;  // (crossing is learnt again)
   std::fill(sum_x_.begin(), sum_x_.end(), 0.0f);

@@ -29,8 +29,9 @@ MappingEvaluation Evaluate(const DoorMap& dm, const Scenario& s, const Occupancy
           const Vec2 e = r.scan.Endpoint(b, laser);
           if (PointSegmentDistance(e, leaf) >= kSeenDistanceM) continue;
           ++on_leaf;
-          t_lo = std::min(t_lo, (e - leaf.a).dot(u));
-          t_hi = std::max(t_hi, (e - leaf.a).dot(u));
+          const double t = (e - leaf.a).dot(u);
+          t_lo = std::min(t_lo, t);
+          t_hi = std::max(t_hi, t);
         }
         if (on_leaf < kSeenBeams || t_hi - t_lo < kSeenSpanM) continue;
         lo[k] = std::min(lo[k], a);
