@@ -18,14 +18,13 @@ DoorParticleFilter::DoorParticleFilter(const OccupancyGrid& static_grid, std::ve
       options_(options),
       extractor_(options.lines) {
   BuildDoorGrid();
-  // The door term's table: LikelihoodField::LogLikelihoodOfDistance's model
-  // as a function of u = q (its floor taken from the field itself).
-  const double floor = std::exp(field().LogLikelihoodOfDistance(1e9));
-  door_term_.resize(kDoorTermSteps + 1);
-  for (int i = 0; i <= kDoorTermSteps; ++i) {
-    const double u = kDoorTermMax * i / kDoorTermSteps;
-    door_term_[i] = static_cast<float>(std::log(mcl.field.z_hit * std::exp(-u) + floor));
-  }
+  // The door term's constants: the end-point model's floor z_rand / z_max
+  // (taken from the field itself) and z_hit.
+  door_term_.floor = static_cast<float>(std::exp(field().LogLikelihoodOfDistance(1e9)));
+  door_term_.z_hit = static_cast<float>(mcl.field.z_hit);
+  door_term_.half_thick = static_cast<float>(0.5 * options.leaf_thickness_m);
+  door_term_.inv_sigma2 =
+      static_cast<float>(1.0 / (mcl.field.sigma_hit_m * mcl.field.sigma_hit_m));
   door_estimates_.resize(doors_.size());
   ref_angle_.assign(doors_.size(), 0.0);
   ref_dir_.resize(doors_.size());
@@ -35,8 +34,6 @@ DoorParticleFilter::DoorParticleFilter(const OccupancyGrid& static_grid, std::ve
   var_.reserve(cap * doors_.size());
   next_mean_.reserve(cap * doors_.size());
   next_var_.reserve(cap * doors_.size());
-  dir_.reserve(cap * doors_.size());
-  next_dir_.reserve(cap * doors_.size());
   observed_.reserve(cap * doors_.size());
 }
 
@@ -101,8 +98,11 @@ void DoorParticleFilter::BuildDoorGrid() {
     }
   }
   door_cell_listed_.assign(door_cell_start_.size() - 1, 0);
+  max_cell_doors_ = 1;
   for (size_t cell = 0; cell < door_cell_listed_.size(); ++cell) {
-    door_cell_listed_[cell] = door_cell_start_[cell] != door_cell_start_[cell + 1];
+    const int count = door_cell_start_[cell + 1] - door_cell_start_[cell];
+    door_cell_listed_[cell] = count != 0;
+    max_cell_doors_ = std::max(max_cell_doors_, static_cast<size_t>(count));
   }
 }
 
@@ -113,14 +113,12 @@ void DoorParticleFilter::SetPrior(int particle) {
     const double std = options_.initial_std_fraction * span;
     mean_[Row(particle) + k] = 0.5 * (d.opening_min_rad + d.opening_max_rad);
     var_[Row(particle) + k] = std * std;
-    dir_[Row(particle) + k] = LeafDirection(k, mean_[Row(particle) + k]);
   }
 }
 
 void DoorParticleFilter::OnInit(int n) {
   mean_.resize(static_cast<size_t>(n) * doors_.size());
   var_.resize(mean_.size());
-  dir_.resize(mean_.size());
   observed_.assign(mean_.size(), 0);
   for (int i = 0; i < n; ++i) SetPrior(i);
   ComputeDoorEstimates();
@@ -145,37 +143,54 @@ void DoorParticleFilter::OnPredict(double dt_s) {
 
 namespace {
 
-// ln(1 + x) for x >= 0 in float, without libm or a division: the exponent of
-// 1 + x, and ln m for its mantissa m in [1, 2) by a degree-6 polynomial in
-// m - 1 interpolating at the Chebyshev nodes (absolute error < 2e-6).
-inline float FastLog1p(float x) {
-  const float y = 1.0f + x;
+// Polynomials below are evaluated by Estrin's scheme (pairs, then pairs of
+// pairs) rather than Horner's: the door term's latency, not its arithmetic,
+// bounds the vectorised loop.
+
+// ln y for normal y > 0 in float, without libm or a division: the exponent
+// of y, and ln m for its mantissa m in [1, 2) by a degree-6 polynomial in
+// t = m - 1 interpolating at the Chebyshev nodes (absolute error < 2e-6).
+[[gnu::always_inline]] inline float FastLog(float y) {
   uint32_t bits;
   std::memcpy(&bits, &y, sizeof bits);
   const int e = static_cast<int>(bits >> 23) - 127;
   bits = (bits & 0x007fffffu) | 0x3f800000u;
   float m;
   std::memcpy(&m, &bits, sizeof m);
-  const float t = m - 1.0f;
-  const float p =
-      1.69366266e-6f +
-      t * (0.999832595f +
-           t * (-0.497203331f +
-                t * (0.315041280f + t * (-0.189019548f + t * (0.0815231776f + t * -0.0170296106f)))));
+  const float t = m - 1.0f, t2 = t * t, t4 = t2 * t2;
+  const float p01 = 1.69366266e-6f + 0.999832595f * t;
+  const float p23 = -0.497203331f + 0.315041280f * t;
+  const float p45 = -0.189019548f + 0.0815231776f * t;
+  const float p = (p01 + p23 * t2) + (p45 - 0.0170296106f * t2) * t4;
   return static_cast<float>(e) * 0.69314718f + p;
 }
 
-// The argument u of the tabulated door term (DoorParticleFilter::DoorTerm):
-// with x = (d dist / d a)^2 var(a) / sigma_hit^2, the variance is
-// sigma_hit^2 (1 + x) and u = dist^2 / (2 sigma_hit^2 (1 + x)) + ln(1 + x) / 2.
-// False beyond 3 sigma (q > 4.5), where the term is no better than the floor.
-inline bool DoorTermArgument(double dist, double dd, double angle_var, double inv_sigma2,
-                             float* u) {
-  const double x = dd * dd * angle_var * inv_sigma2;
-  const double q = dist * dist * inv_sigma2 / (2.0 * (1.0 + x));
-  if (q > 4.5) return false;
-  *u = static_cast<float>(q) + 0.5f * FastLog1p(static_cast<float>(x));
-  return true;
+// e^-z for z >= 0 in float (z clamped at 60, ~1e-26, short of the slow
+// subnormals): 2^y with y = -z log2(e) split into an integer k and f in
+// (-1/2, 1/2], 2^f by its Taylor series to degree 5 (relative error < 3e-6).
+[[gnu::always_inline]] inline float FastExpNeg(float z) {
+  const float y = -1.44269504f * std::min(z, 60.0f);
+  const int k = static_cast<int>(y - 0.5f);  // truncation: ceil(y - 1/2) as y <= 0
+  const float f = (y - static_cast<float>(k)) * 0.693147181f, f2 = f * f;
+  const float p = ((1.0f + f) + (0.5f + f * (1.0f / 6)) * f2) +
+                  ((1.0f / 24) + f * (1.0f / 120)) * (f2 * f2);
+  const uint32_t bits = static_cast<uint32_t>(k + 127) << 23;
+  float scale;
+  std::memcpy(&scale, &bits, sizeof scale);
+  return p * scale;
+}
+
+// cos a and sin a for |a| <= pi in float: those of a / 2 by their Taylor
+// series (to degree 10 and 9: error < 5e-6 at pi / 2), then the double-angle
+// formulas.
+[[gnu::always_inline]] inline void CosSin(float a, float* c, float* s) {
+  const float h = 0.5f * a, h2 = h * h, h4 = h2 * h2, h8 = h4 * h4;
+  const float ch = ((1.0f - 0.5f * h2) + (1.0f / 24 - (1.0f / 720) * h2) * h4) +
+                   ((1.0f / 40320 - (1.0f / 3628800) * h2) * h8);
+  const float sh = h * (((1.0f - (1.0f / 6) * h2) + (1.0f / 120 - (1.0f / 5040) * h2) * h4) +
+                        (1.0f / 362880) * h8);
+  *c = ch * ch - sh * sh;
+  *s = 2.0f * sh * ch;
 }
 
 // Distance from a point (v = point - hinge) to door d's leaf centre line with
@@ -201,11 +216,19 @@ inline double LeafLineDistance(const Door& d, const Vec2& u, double vx, double v
 
 }  // namespace
 
+[[gnu::always_inline]] inline float DoorTermModel::LogLikelihood(float dist, float dd2, float var,
+                                                                float* q) const {
+  // z_hit exp(-q) / sqrt(1 + x): the exponential and the square root are
+  // independent, which shortens the chain the loop waits on.
+  const float x = dd2 * var * inv_sigma2;
+  *q = dist * dist * inv_sigma2 / (2.0f * (1.0f + x));
+  return FastLog(z_hit * FastExpNeg(*q) / std::sqrt(1.0f + x) + floor);
+}
+
 double DoorParticleFilter::DoorTermLogLikelihood(double dist_m, double dd, double angle_var) const {
-  const double sigma = options().field.sigma_hit_m;
-  float u;
-  if (!DoorTermArgument(dist_m, dd, angle_var, 1.0 / (sigma * sigma), &u)) u = kDoorTermMax;
-  return DoorTerm(u);
+  float q;
+  return door_term_.LogLikelihood(static_cast<float>(dist_m), static_cast<float>(dd * dd),
+                                  static_cast<float>(angle_var), &q);
 }
 
 double DoorParticleFilter::LeafDistance(int k, double angle, const Vec2& p, double* deriv) const {
@@ -225,95 +248,217 @@ double DoorParticleFilter::LeafDistance(int k, double angle, const Vec2& p, doub
   return dist;
 }
 
-void DoorParticleFilter::AccumulateLogLikelihood(int begin, int end, double* log_lik) const {
-  const std::vector<Vec2>& pts = beam_points();
-  const size_t nb = pts.size();
-  const double sigma2 = options().field.sigma_hit_m * options().field.sigma_hit_m;
-  const LikelihoodField& f = field();
-  const double near_max = f.LogLikelihoodOfDistance(0.0) - options_.skip_door_below_max;
-  const double inv_sigma2 = 1.0 / sigma2;
-  const double half_thick = 0.5 * options_.leaf_thickness_m;
-  // Per beam of the current particle: its static term and door-grid cell,
-  // and the beams that may have a door term (listed without branching, so
-  // this first pass runs as MCL's loop does; the door pass then sees only its
-  // beams, whose endpoints it recomputes).
-  thread_local std::vector<double> end_static;
-  thread_local std::vector<int> door_beams, beam_cell;
-  end_static.resize(nb);
-  door_beams.resize(nb);
-  beam_cell.resize(nb);
-  for (int i = begin; i < end; ++i) {
-    const double c = std::cos(p_.theta[i]), s = std::sin(p_.theta[i]);
-    cos_theta_[i] = c;
-    sin_theta_[i] = s;
-    const double px = p_.x[i], py = p_.y[i];
-    const size_t row = Row(i);
-    double sum = 0.0;
-    int n_door = 0;
-    for (size_t b = 0; b < nb; ++b) {
-      const double ex = px + c * pts[b].x() - s * pts[b].y();
-      const double ey = py + s * pts[b].x() + c * pts[b].y();
-      int ix = 0, iy = 0;
-      const bool inside = f.Locate(ex, ey, &ix, &iy);
-      const double best = inside ? f.LogLikelihoodAt(ix, iy) : f.log_p_outside();
-      const int cell = (iy >> kDoorGridShift) * door_grid_w_ + (ix >> kDoorGridShift);
-      sum += best;
-      end_static[b] = best;
-      beam_cell[b] = cell;
-      // A door term is at most log(z_hit + z_rand / z_max), the static term's
-      // maximum: an endpoint that already lies on a wall (within ~3 cm) is not
-      // explained noticeably better by a leaf, and most cells have no door.
-      door_beams[n_door] = static_cast<int>(b);
-      n_door += inside & door_cell_listed_[cell] & (best < near_max);
+namespace {
+
+// The (particle, beam, door) triples of a block of particles whose door term
+// is computed, as structure-of-arrays in float so that the door term runs
+// four at a time. vx, vy: the endpoint relative to the hinge in the frame of
+// the door's reference leaf direction (its estimate at the last update);
+// delta: the particle's mean angle less that reference; static_term: the beam's
+// static log-likelihood; slot: the (particle, beam) the triple belongs to (a
+// beam near two doors has two triples, next to each other).
+struct DoorTriples {
+  std::vector<float> vx, vy, delta, length, var, static_term, gain;
+  std::vector<int> slot, particle;
+  void Resize(size_t n) {
+    for (std::vector<float>* v : {&vx, &vy, &delta, &length, &var, &static_term, &gain}) {
+      v->resize(n);
     }
-    for (int m = 0; m < n_door; ++m) {
-      const int b = door_beams[m];
-      const double ex = px + c * pts[b].x() - s * pts[b].y();
-      const double ey = py + s * pts[b].x() + c * pts[b].y();
-      const int cell = beam_cell[b];
-      // The best door's argument of the tabulated door term (DoorTerm).
-      float u_best = kDoorTermMax;
-      for (int j = door_cell_start_[cell]; j < door_cell_start_[cell + 1]; ++j) {
-        const int k = door_cell_doors_[j];
-        const Door& d = doors_[k];
-        // Eqs. (5)-(6): distance of the endpoint to the leaf at the mean
-        // angle, the angle marginalised to first order:
-        // variance sigma_hit^2 + (d dist / d a)^2 var(a).
-        double dd;
-        double dist = LeafLineDistance(d, dir_[row + k], ex - d.hinge.x(), ey - d.hinge.y(), &dd);
-        dist = std::max(0.0, dist - half_thick);
-        float u;
-        // Beyond 3 sigma the door term is no better than the uniform floor,
-        // which the static term already matches.
-        if (!DoorTermArgument(dist, dd, var_[row + k], inv_sigma2, &u)) continue;
-        u_best = std::min(u_best, u);
-      }
-      // Maximum-likelihood association between the static map and each
-      // door: the hinge is both a grid cell and a leaf end, and taking the
-      // better of the two counts it once.
-      if (u_best < kDoorTermMax) {
-        sum += std::max(0.0, static_cast<double>(DoorTerm(u_best)) - end_static[b]);
-      }
-    }
-    log_lik[i] += sum;
+    slot.resize(n);
+    particle.resize(n);
+  }
+};
+
+// Compiled for baseline x86-64 (SSE2: four lanes) and for the AVX2 + FMA
+// and AVX-512 levels (eight and sixteen), the best the CPU runs chosen when
+// the program loads.
+__attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4"))) void DoorTermGains(
+    const DoorTermModel& model, DoorTriples* tr, size_t n) {
+  // Without branches: the nearest point of the leaf's centre line is the
+  // hinge, a point along it, or its free end as the projection t falls
+  // before, on or beyond it. With the clamped projection tc the distance is
+  // |v - tc u|, and (d dist / d a)^2 = tc^2 s^2 / |v - tc u|^2 for the cross
+  // product s (beside the leaf |v - tc u| = |s|, leaving the lever arm tc^2).
+  // The gain over the static term is what maximum-likelihood association
+  // adds; beyond 3 sigma (q > 4.5) the door term is no better than the
+  // uniform floor, which the static term already matches, and adds nothing.
+  const float* vx = tr->vx.data();
+  const float* vy = tr->vy.data();
+  const float* delta = tr->delta.data();
+  const float* len = tr->length.data();
+  const float* var = tr->var.data();
+  const float* stat = tr->static_term.data();
+  float* gain = tr->gain.data();
+  for (size_t j = 0; j < n; ++j) {
+    float ux, uy;  // the leaf's direction at the particle's mean angle
+    CosSin(delta[j], &ux, &uy);
+    const float t = ux * vx[j] + uy * vy[j];
+    const float s = ux * vy[j] - uy * vx[j];
+    const float tc = std::min(std::max(t, 0.0f), len[j]);
+    const float wx = vx[j] - tc * ux, wy = vy[j] - tc * uy;
+    const float d2 = wx * wx + wy * wy;
+    const float dd2 = tc * tc * std::min(1.0f, s * s / std::max(d2, 1e-30f));
+    const float dist = std::max(0.0f, std::sqrt(d2) - model.half_thick);
+    float q;
+    const float log_p = model.LogLikelihood(dist, dd2, var[j], &q);
+    // (A 0/1 factor rather than a choice, which GCC does not vectorize.)
+    const float within = q <= 4.5f ? 1.0f : 0.0f;
+    gain[j] = within * std::max(0.0f, log_p - stat[j]);
   }
 }
 
-Vec2 DoorParticleFilter::RotateDirection(int k, double angle) const {
-  // The leaf direction at `angle`, from the door's reference direction
-  // (its estimate at the last update) rotated by the small difference with a
-  // Taylor series: most particles sit close to the estimate, and this saves a
-  // sincos per particle and door. Far from it, the exact functions.
-  const double delta = angle - ref_angle_[k];
-  if (std::abs(delta) > 0.3) {
-    const double phi = doors_[k].closed_heading_rad + angle;
-    return {std::cos(phi), std::sin(phi)};
+}  // namespace
+
+void DoorParticleFilter::OnBeamsSelected() {
+  // Bound the cloud around particle 0: every robot pose lies within r of
+  // its position and its heading within dtheta, so beam b's endpoint (robot
+  // frame q_b) lands within r + |q_b| dtheta of where particle 0 puts it. A
+  // beam whose disc around that point meets no door-listed cell cannot get
+  // a door term from any particle. (The cells of larger discs are not
+  // searched: those beams simply keep the per-particle test.)
+  const std::vector<Vec2>& pts = beam_points();
+  static_only_points_.clear();
+  door_points_.clear();
+  door_point_door_.clear();
+  const int n = size();
+  double r2 = 0.0, dtheta = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double dx = p_.x[i] - p_.x[0], dy = p_.y[i] - p_.y[0];
+    r2 = std::max(r2, dx * dx + dy * dy);
+    dtheta = std::max(dtheta, std::abs(AngleDiff(p_.theta[i], p_.theta[0])));
   }
-  const double d2 = delta * delta;
-  const double cd = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 / 720.0));
-  const double sd = delta * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 / 5040.0)));
-  const Vec2& r = ref_dir_[k];
-  return {r.x() * cd - r.y() * sd, r.x() * sd + r.y() * cd};
+  const double r = std::sqrt(r2);
+  constexpr double kMaxSearchedSlack = 1.0;  // m
+  for (const Vec2& q : pts) {
+    const double slack = r + q.norm() * dtheta;
+    // The doors listed in the disc's cells: none, exactly one (any listed
+    // cell a particle's endpoint falls in then lists that door alone), or
+    // more (kMany; also for discs too large to search).
+    constexpr int kNone = -2, kMany = -1;
+    int door = n == 0 || slack > kMaxSearchedSlack ? kMany : kNone;
+    if (door == kNone) {
+      const double c = std::cos(p_.theta[0]), s = std::sin(p_.theta[0]);
+      const double ex = p_.x[0] + c * q.x() - s * q.y(), ey = p_.y[0] + s * q.x() + c * q.y();
+      // The door-grid cells the disc's bounding box touches (one field cell
+      // of margin for the rounding of field indices).
+      const double m = slack + field().resolution();
+      auto cell = [&](double v, double v0, int size) {
+        return std::clamp(static_cast<int>(std::floor((v - v0) / door_grid_res_)), 0, size - 1);
+      };
+      const int x0 = cell(ex - m, door_grid_x0_, door_grid_w_), x1 = cell(ex + m, door_grid_x0_, door_grid_w_);
+      const int y0 = cell(ey - m, door_grid_y0_, door_grid_h_), y1 = cell(ey + m, door_grid_y0_, door_grid_h_);
+      for (int y = y0; y <= y1 && door != kMany; ++y) {
+        for (int x = x0; x <= x1 && door != kMany; ++x) {
+          const size_t c = static_cast<size_t>(y) * door_grid_w_ + x;
+          for (int j = door_cell_start_[c]; j < door_cell_start_[c + 1]; ++j) {
+            if (door_cell_doors_[j] != door) door = door == kNone ? door_cell_doors_[j] : kMany;
+          }
+        }
+      }
+    }
+    if (door == kNone) {
+      static_only_points_.push_back(q);
+    } else {
+      door_points_.push_back(q);
+      door_point_door_.push_back(door);
+    }
+  }
+}
+
+void DoorParticleFilter::AccumulateLogLikelihood(int begin, int end, double* log_lik) const {
+  const std::vector<Vec2>& pts = door_points_;
+  const size_t nb = pts.size();
+  const LikelihoodField& f = field();
+  const double near_max = f.LogLikelihoodOfDistance(0.0) - options_.skip_door_below_max;
+  // Per beam of the current particle: its static term and door-grid cell,
+  // and the beams that may have a door term (listed without branching, so
+  // this first pass runs as MCL's loop does). Their door triples are
+  // gathered for a block of particles and evaluated together.
+  thread_local std::vector<double> end_static;
+  thread_local std::vector<int> door_beams, beam_cell;
+  thread_local DoorTriples triples;
+  end_static.resize(nb);
+  door_beams.resize(nb);
+  beam_cell.resize(nb);
+  constexpr int kBlock = 64;
+  for (int block = begin; block < end; block += kBlock) {
+    const int block_end = std::min(end, block + kBlock);
+    // At most a triple per door a cell lists, for every door beam.
+    const size_t most = static_cast<size_t>(block_end - block) * nb * max_cell_doors_;
+    if (triples.slot.size() < most) triples.Resize(most);
+    size_t n = 0;  // triples
+    int slot = 0;
+    for (int i = block; i < block_end; ++i) {
+      const double c = std::cos(p_.theta[i]), s = std::sin(p_.theta[i]);
+      cos_theta_[i] = c;
+      sin_theta_[i] = s;
+      const double px = p_.x[i], py = p_.y[i];
+      const size_t row = Row(i);
+      double sum = 0.0;
+      for (const Vec2& q : static_only_points_) {
+        sum += f.LogLikelihood(px + c * q.x() - s * q.y(), py + s * q.x() + c * q.y());
+      }
+      int n_door = 0;
+      for (size_t b = 0; b < nb; ++b) {
+        const double ex = px + c * pts[b].x() - s * pts[b].y();
+        const double ey = py + s * pts[b].x() + c * pts[b].y();
+        int ix = 0, iy = 0;
+        const bool inside = f.Locate(ex, ey, &ix, &iy);
+        const double best = inside ? f.LogLikelihoodAt(ix, iy) : f.log_p_outside();
+        const int cell = (iy >> kDoorGridShift) * door_grid_w_ + (ix >> kDoorGridShift);
+        sum += best;
+        end_static[b] = best;
+        beam_cell[b] = cell;
+        // A door term is at most log(z_hit + z_rand / z_max), the static
+        // term's maximum: an endpoint that already lies on a wall (within
+        // ~3 cm) is not explained noticeably better by a leaf, and most cells
+        // have no door.
+        door_beams[n_door] = static_cast<int>(b);
+        n_door += inside & door_cell_listed_[cell] & (best < near_max);
+      }
+      log_lik[i] += sum;
+      for (int m = 0; m < n_door; ++m, ++slot) {
+        const int b = door_beams[m];
+        const double ex = px + c * pts[b].x() - s * pts[b].y();
+        const double ey = py + s * pts[b].x() + c * pts[b].y();
+        const int cell = beam_cell[b];
+        // The door the plan found alone near this beam, else the cell's list.
+        const int only = door_point_door_[b];
+        const int* first = only >= 0 ? &door_point_door_[b] : &door_cell_doors_[door_cell_start_[cell]];
+        const int* last = only >= 0 ? first + 1 : &door_cell_doors_[door_cell_start_[cell + 1]];
+        for (const int* it = first; it != last; ++it, ++n) {
+          const int k = *it;
+          const Door& d = doors_[k];
+          const Vec2& r = ref_dir_[k];
+          const double vx = ex - d.hinge.x(), vy = ey - d.hinge.y();
+          triples.vx[n] = static_cast<float>(r.x() * vx + r.y() * vy);
+          triples.vy[n] = static_cast<float>(r.x() * vy - r.y() * vx);
+          triples.delta[n] = static_cast<float>(mean_[row + k] - ref_angle_[k]);
+          triples.length[n] = static_cast<float>(d.length_m);
+          triples.var[n] = static_cast<float>(var_[row + k]);
+          triples.static_term[n] = static_cast<float>(end_static[b]);
+          triples.slot[n] = slot;
+          triples.particle[n] = i;
+        }
+      }
+    }
+    if (n == 0) continue;
+    // Eqs. (4)-(6) for the block's triples: each endpoint's distance to the
+    // leaf at the particle's mean angle, the angle marginalised to first
+    // order (variance sigma_hit^2 + (d dist / d a)^2 var(a)), as a gain over
+    // the static term.
+    DoorTermGains(door_term_, &triples, n);
+    // Maximum-likelihood association between the static map and each door
+    // near the beam: the hinge is both a grid cell and a leaf end, and the
+    // better of the two counts it once. A beam's triples lie side by side.
+    for (size_t j = 0; j < n; ++j) {
+      if (j + 1 < n && triples.slot[j + 1] == triples.slot[j]) {
+        triples.gain[j + 1] = std::max(triples.gain[j + 1], triples.gain[j]);
+        continue;
+      }
+      log_lik[triples.particle[j]] += triples.gain[j];
+    }
+  }
 }
 
 void DoorParticleFilter::SetSegmentGeometry() {
@@ -404,7 +549,8 @@ bool DoorParticleFilter::ObserveDoor(int k, const Pose2& map_T_laser, double pri
   for (size_t i = 0; i < ends.size(); ++i) ends[i] = static_cast<int>(i);
   for (size_t i = 0; i < bodies.size(); ++i) bodies[i] = static_cast<int>(i);
   return MatchDoor(k, LaserFrame(map_T_laser), prior, ends.data(), static_cast<int>(ends.size()),
-                   bodies.data(), static_cast<int>(bodies.size()), angle);
+                   bodies.data(), static_cast<int>(bodies.size()), bodies.data(),
+                   static_cast<int>(bodies.size()), angle);
 }
 
 template <typename Frame>
@@ -431,7 +577,8 @@ bool DoorParticleFilter::ObserveDoorFrom(int k, const Frame& frame, double prior
   };
   gather(options_.hinge_match_m, hash_start_, hash_items_, &ends, &n_ends);
   gather(doors_[k].length_m + options_.hinge_match_m, body_start_, body_items_, &bodies, &n_bodies);
-  return MatchDoor(k, frame, prior, ends.data(), n_ends, bodies.data(), n_bodies, angle);
+  return MatchDoor(k, frame, prior, ends.data(), n_ends, bodies.data(), n_bodies, bodies.data(),
+                   n_bodies, angle);
 }
 
 double DoorParticleFilter::OpeningOf(int k, double map_heading_rad) const {
@@ -450,8 +597,8 @@ double DoorParticleFilter::OpeningOf(int k, double map_heading_rad) const {
 
 template <typename Frame>
 bool DoorParticleFilter::MatchDoor(int k, const Frame& frame, double prior, const int* ends,
-                                   int n_ends, const int* bodies, int n_bodies,
-                                   double* angle) const {
+                                   int n_ends, const int* partial, int n_partial,
+                                   const int* flush, int n_flush, double* angle) const {
   // Segment lengths and headings are the scan's (SetSegments): only the hinge
   // moves into each particle's laser frame, and a segment's opening angle is
   // the particle's laser heading plus the segment's.
@@ -490,9 +637,9 @@ bool DoorParticleFilter::MatchDoor(int k, const Frame& frame, double prior, cons
   // the hinge and lying within the leaf's length.
   const double reach2 = std::pow(d.length_m + options_.hinge_match_m, 2);
   double best_line = options_.partial_line_distance_m;
-  for (int j = 0; j < n_bodies; ++j) {
-    const ScanSegment& s = segments_[bodies[j]];
-    const SegmentGeometry& g = segment_geometry_[bodies[j]];
+  for (int j = 0; j < n_partial; ++j) {
+    const ScanSegment& s = segments_[partial[j]];
+    const SegmentGeometry& g = segment_geometry_[partial[j]];
     // Cheap tests first: a piece of the leaf is no longer than the leaf, and
     // both its ends lie within the leaf's reach of the hinge.
     if (g.length < options_.partial_min_length_fraction * d.length_m ||
@@ -515,9 +662,9 @@ bool DoorParticleFilter::MatchDoor(int k, const Frame& frame, double prior, cons
   // with it into a longer segment that passes close to the hinge.
   const double m = options_.hinge_match_m;
   double best_gap = options_.flush_distance_m;
-  for (int j = 0; j < n_bodies; ++j) {
-    const ScanSegment& s = segments_[bodies[j]];
-    const SegmentGeometry& g = segment_geometry_[bodies[j]];
+  for (int j = 0; j < n_flush; ++j) {
+    const ScanSegment& s = segments_[flush[j]];
+    const SegmentGeometry& g = segment_geometry_[flush[j]];
     const double len = g.length;
     if (len <= d.length_m) continue;
     const double t = g.u.dot(h - s.a);
@@ -570,9 +717,11 @@ void DoorParticleFilter::PrefilterCandidates(const Pose2& robot_T_laser) {
     return Vec2(ref.x + c * p.x() - s * p.y(), ref.y + s * p.x() + c * p.y());
   };
   cand_end_start_.assign(doors_.size() + 1, 0);
-  cand_body_start_.assign(doors_.size() + 1, 0);
+  cand_partial_start_.assign(doors_.size() + 1, 0);
+  cand_flush_start_.assign(doors_.size() + 1, 0);
   cand_ends_.clear();
-  cand_bodies_.clear();
+  cand_partial_.clear();
+  cand_flush_.clear();
   const double range = options_.observation_range_m + r;
   for (int k = 0; k < num_doors(); ++k) {
     const Door& d = doors_[k];
@@ -598,17 +747,30 @@ void DoorParticleFilter::PrefilterCandidates(const Pose2& robot_T_laser) {
             cand_ends_.push_back(static_cast<int>(2 * si + end));
           }
         }
-        {
-          const double slack = r + std::max(sg.a.norm(), sg.b.norm()) * dtheta;
-          if (PointSegmentDistance(d.hinge, {to_map(sg.a), to_map(sg.b)}) <=
-              d.length_m + options_.hinge_match_m + slack) {
-            cand_bodies_.push_back(static_cast<int>(si));
-          }
+        // The part-seen leaf and the flush door take the segment either way
+        // round; each needs a heading in the range, the part-seen leaf a
+        // length up to the leaf's and both ends within its reach of the
+        // hinge, the flush door a longer segment passing within
+        // flush_distance_m (and hinge_match_m beyond its ends) of the hinge.
+        const double a1 = OpeningOf(k, ref.theta + g.heading);
+        const double a2 = OpeningOf(k, ref.theta + g.heading + M_PI);
+        if (!(a1 >= lo && a1 <= hi) && !(a2 >= lo && a2 <= hi)) continue;
+        const double slack = r + std::max(sg.a.norm(), sg.b.norm()) * dtheta;
+        const Vec2 ma = to_map(sg.a), mb = to_map(sg.b);
+        const double reach = d.length_m + options_.hinge_match_m;
+        if (g.length <= reach && std::max((ma - d.hinge).norm(), (mb - d.hinge).norm()) <= reach + slack) {
+          cand_partial_.push_back(static_cast<int>(si));
+        }
+        if (g.length > d.length_m &&
+            PointSegmentDistance(d.hinge, {ma, mb}) <=
+                options_.flush_distance_m + options_.hinge_match_m + slack) {
+          cand_flush_.push_back(static_cast<int>(si));
         }
       }
     }
     cand_end_start_[k + 1] = static_cast<int>(cand_ends_.size());
-    cand_body_start_[k + 1] = static_cast<int>(cand_bodies_.size());
+    cand_partial_start_[k + 1] = static_cast<int>(cand_partial_.size());
+    cand_flush_start_[k + 1] = static_cast<int>(cand_flush_.size());
   }
 }
 
@@ -629,7 +791,8 @@ void DoorParticleFilter::OnWeighted(const LaserScan& scan, const Pose2& robot_T_
   std::vector<int> looked_for;
   for (int k = 0; k < num_doors(); ++k) {
     if (!prefiltered_ || cand_end_start_[k] != cand_end_start_[k + 1] ||
-        cand_body_start_[k] != cand_body_start_[k + 1]) {
+        cand_partial_start_[k] != cand_partial_start_[k + 1] ||
+        cand_flush_start_[k] != cand_flush_start_[k + 1]) {
       looked_for.push_back(k);
     }
   }
@@ -648,9 +811,11 @@ void DoorParticleFilter::OnWeighted(const LaserScan& scan, const Pose2& robot_T_
         double z;
         if (prefiltered_) {
           const int e0 = cand_end_start_[k], e1 = cand_end_start_[k + 1];
-          const int b0 = cand_body_start_[k], b1 = cand_body_start_[k + 1];
+          const int p0 = cand_partial_start_[k], p1 = cand_partial_start_[k + 1];
+          const int f0 = cand_flush_start_[k], f1 = cand_flush_start_[k + 1];
           if (!MatchDoor(k, frame, mean_[row + k], cand_ends_.data() + e0, e1 - e0,
-                         cand_bodies_.data() + b0, b1 - b0, &z)) {
+                         cand_partial_.data() + p0, p1 - p0, cand_flush_.data() + f0, f1 - f0,
+                         &z)) {
             continue;
           }
         } else if (!ObserveDoorFrom(k, frame, mean_[row + k], &z)) {
@@ -662,7 +827,6 @@ void DoorParticleFilter::OnWeighted(const LaserScan& scan, const Pose2& robot_T_
         const double gain = v / (v + r);
         m = std::clamp(m + gain * (z - m), doors_[k].opening_min_rad, doors_[k].opening_max_rad);
         v = (1.0 - gain) * v;
-        dir_[row + k] = RotateDirection(k, m);
         observed_[row + k] = 1;
       }
     }
@@ -726,20 +890,14 @@ void DoorParticleFilter::OnResample(const std::vector<int>& parents) {
   const int n = static_cast<int>(parents.size());
   next_mean_.resize(static_cast<size_t>(n) * d);
   next_var_.resize(next_mean_.size());
-  next_dir_.resize(next_mean_.size());
-  next_observed_.assign(next_mean_.size(), 0);
   for (int m = 0; m < n; ++m) {
     const int i = parents[m];
     if (i < 0) continue;
     std::copy_n(mean_.begin() + Row(i), d, next_mean_.begin() + m * d);
     std::copy_n(var_.begin() + Row(i), d, next_var_.begin() + m * d);
-    std::copy_n(dir_.begin() + Row(i), d, next_dir_.begin() + m * d);
-    std::copy_n(observed_.begin() + Row(i), d, next_observed_.begin() + m * d);
   }
   std::swap(mean_, next_mean_);
   std::swap(var_, next_var_);
-  std::swap(dir_, next_dir_);
-  observed_.swap(next_observed_);
   for (int m = 0; m < n; ++m) {
     if (parents[m] < 0) SetPrior(m);
   }

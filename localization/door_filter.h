@@ -65,6 +65,18 @@ struct DoorEstimate {
   double observed_weight = 0.0;  // weight share of particles that observed it this update
 };
 
+// The door term of Eqs. (5)-(6): with var = sigma_hit^2 (1 + x),
+// x = (d dist / d a)^2 var(a) / sigma_hit^2, and q = dist^2 / (2 var), the
+// end-point model log(z_hit sqrt(sigma_hit^2 / var) exp(-q) + z_rand / z_max),
+// computed in float with polynomial exp and log (error < 1e-5; the static
+// field itself is quantised in steps of ~0.02), four beams at a time.
+struct DoorTermModel {
+  float z_hit = 0, floor = 0, half_thick = 0, inv_sigma2 = 0;
+  // q and log p for an endpoint dist from the leaf face, dd2 = (d dist /
+  // d a)^2 and var = var(a).
+  inline float LogLikelihood(float dist, float dd2, float var, float* q) const;
+};
+
 // The Rao-Blackwellized particle filter of Sec. IV: particles over the
 // trajectory, and per particle and door a 1-D Kalman filter (mean, variance)
 // over the door's opening angle (Eq. 3). Door states are flat arrays
@@ -85,7 +97,6 @@ class DoorParticleFilter : public ParticleFilter {
   void SetDoorState(int particle, int door, double mean_rad, double var_rad2) {
     mean_[Row(particle) + door] = mean_rad;
     var_[Row(particle) + door] = var_rad2;
-    dir_[Row(particle) + door] = LeafDirection(door, mean_rad);
   }
   const std::vector<ScanSegment>& segments() const { return segments_; }
 
@@ -108,6 +119,7 @@ class DoorParticleFilter : public ParticleFilter {
  protected:
   void OnInit(int n) override;
   void OnPredict(double dt_s) override;
+  void OnBeamsSelected() override;
   void AccumulateLogLikelihood(int begin, int end, double* log_lik) const override;
   void OnWeighted(const LaserScan& scan, const Pose2& robot_T_laser) override;
   void OnResample(const std::vector<int>& parents) override;
@@ -118,11 +130,13 @@ class DoorParticleFilter : public ParticleFilter {
  private:
   template <typename Frame>
   bool ObserveDoorFrom(int door, const Frame& frame, double prior_angle_rad, double* angle) const;
-  // Matches door k against candidate segment end points (2 * segment + end)
-  // and candidate long segments (flush fallback).
+  // Matches door k against candidate segment end points (2 * segment + end),
+  // candidate pieces of a part-seen leaf and candidate long segments (flush
+  // fallback).
   template <typename Frame>
   bool MatchDoor(int door, const Frame& frame, double prior_angle_rad, const int* ends,
-                 int n_ends, const int* bodies, int n_bodies, double* angle) const;
+                 int n_ends, const int* partial, int n_partial, const int* flush, int n_flush,
+                 double* angle) const;
   void PrefilterCandidates(const Pose2& robot_T_laser);
   // The opening angle of door k for a leaf with this map heading, wrapped to
   // within pi of the middle of its range.
@@ -137,14 +151,13 @@ class DoorParticleFilter : public ParticleFilter {
   std::vector<Door> doors_;
   DoorFilterOptions options_;
   std::vector<double> mean_, var_, next_mean_, next_var_;
-  // The leaf's unit direction at each mean (particles x doors), kept with the
-  // means so the importance loop needs no trigonometry.
-  std::vector<Vec2> dir_, next_dir_;
   Vec2 LeafDirection(int door, double angle_rad) const {
     const double phi = doors_[door].closed_heading_rad + angle_rad;
     return {std::cos(phi), std::sin(phi)};
   }
-  std::vector<uint8_t> observed_, next_observed_;  // per particle x door, this update
+  // Per particle x door, whether this update observed it (not carried
+  // through resampling: the estimate that reads it comes before).
+  std::vector<uint8_t> observed_;
   // cos and sin of each particle's heading, from the importance loop for the
   // door state update that follows it (sized in OnPredict).
   mutable std::vector<double> cos_theta_, sin_theta_;
@@ -153,7 +166,9 @@ class DoorParticleFilter : public ParticleFilter {
   // Which doors may explain an endpoint: a coarse grid over the map holding,
   // per cell, the doors whose swept disc (plus margin) reaches it (CSR).
   static constexpr int kDoorGridShift = 2;
-  Vec2 RotateDirection(int door, double angle_rad) const;
+  // Each door's estimate at the last update and its leaf direction: the
+  // importance loop turns endpoints into this frame and each particle's
+  // leaf by its mean's difference from it.
   std::vector<double> ref_angle_;
   std::vector<Vec2> ref_dir_;
   double door_grid_res_ = 0.1;
@@ -163,6 +178,15 @@ class DoorParticleFilter : public ParticleFilter {
   // 1 where a door-grid cell lists a door: a byte per cell (tens of kB) is
   // what the importance loop tests for every beam.
   std::vector<uint8_t> door_cell_listed_;
+  size_t max_cell_doors_ = 1;  // the most doors one cell lists
+
+  // The update's beams split (OnBeamsSelected) into those whose endpoint no
+  // particle can put in a cell listing a door (the static term alone, as
+  // MCL's loop) and the rest; with a spread-out cloud all are in the rest.
+  std::vector<Vec2> static_only_points_, door_points_;
+  // Per door point: the one door that may explain it for every particle,
+  // or -1 (look it up in the door grid per particle).
+  std::vector<int> door_point_door_;
 
   // Segments of the current scan, in the laser frame, and a hash of their end
   // points for the hinge look-up.
@@ -183,23 +207,11 @@ class DoorParticleFilter : public ParticleFilter {
   // Per-door candidate segments valid for every particle (see
   // PrefilterCandidates); unused when the cloud is too spread out.
   bool prefiltered_ = false;
-  std::vector<int> cand_end_start_, cand_ends_, cand_body_start_, cand_bodies_;
+  std::vector<int> cand_end_start_, cand_ends_, cand_partial_start_, cand_partial_,
+      cand_flush_start_, cand_flush_;
   std::vector<DoorEstimate> door_estimates_;
 
-  // The door term of Eqs. (5)-(6) as a function of one number: with
-  // var = sigma_hit^2 (1 + x) and q = dist^2 / (2 var), the end-point model
-  //   log(z_hit sqrt(sigma_hit^2 / var) exp(-q) + z_rand / z_max)
-  // is F(q + ln(1 + x) / 2), F(u) = log(z_hit exp(-u) + z_rand / z_max),
-  // tabulated on [0, kDoorTermMax] and interpolated (error < 1e-5; the static
-  // field itself is quantised in steps of ~0.02).
-  static constexpr int kDoorTermSteps = 1024;
-  static constexpr float kDoorTermMax = 16.0f;
-  std::vector<float> door_term_;
-  float DoorTerm(float u) const {
-    const float f = std::min(u, kDoorTermMax) * (kDoorTermSteps / kDoorTermMax);
-    const int i = std::min(static_cast<int>(f), kDoorTermSteps - 1);
-    return door_term_[i] + (f - i) * (door_term_[i + 1] - door_term_[i]);
-  }
+  DoorTermModel door_term_;
 };
 
 }  // namespace doornav::localization

@@ -188,6 +188,7 @@ bool ParticleFilter::Update(const Pose2& odom, const LaserScan& scan, const Pose
     beam_points_.push_back(scan.Endpoint(i, robot_T_laser));
     beam_indices_.push_back(i);
   }
+  OnBeamsSelected();
   log_lik_.assign(n, 0.0);
   pool_->ParallelFor(n, [this](int b, int e) { AccumulateLogLikelihood(b, e, log_lik_.data()); });
 

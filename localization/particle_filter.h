@@ -141,6 +141,9 @@ class ParticleFilter {
   virtual void OnInit(int /*n*/) {}
   // Called after the motion step with the time since the last update.
   virtual void OnPredict(double /*dt_s*/) {}
+  // Called with the update's beams selected (beam_points()), before the
+  // importance loop: e.g. to plan which beams need more than the static map.
+  virtual void OnBeamsSelected() {}
   // Adds log p(z | x_i) for particles [begin, end) to log_w. The default is
   // the likelihood field over the selected beams (robot-frame endpoints).
   virtual void AccumulateLogLikelihood(int begin, int end, double* log_lik) const;
