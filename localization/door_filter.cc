@@ -777,60 +777,74 @@ void DoorParticleFilter::PrefilterCandidates(const Pose2& robot_T_laser) {
 void DoorParticleFilter::OnWeighted(const LaserScan& scan, const Pose2& robot_T_laser) {
   // Step 3 (Sec. IV-3): lines are extracted once per scan; each particle
   // looks for its doors in them from its own pose and updates its Kalman
-  // filters with the observed angles.
+  // filters with the observed angles. A particle's update depends only on
+  // its pose and door filters, which resampling copies: when this update
+  // resamples, only the particles drawn are updated, once per parent
+  // (OnResample), else all of them (OnUpdated).
   extractor_.Extract(scan, &segments_);
   SetSegmentGeometry();
   PrefilterCandidates(robot_T_laser);
   if (!prefiltered_) BuildSegmentHash();
-  const int n = size();
-  observed_.assign(static_cast<size_t>(n) * doors_.size(), 0);
-  const double r = options_.observation_sigma_rad * options_.observation_sigma_rad;
-  const double range2 = options_.observation_range_m * options_.observation_range_m;
   // The doors worth looking for: with the pre-selection, those with
   // candidate segments; otherwise all of them.
-  std::vector<int> looked_for;
+  looked_for_.clear();
   for (int k = 0; k < num_doors(); ++k) {
     if (!prefiltered_ || cand_end_start_[k] != cand_end_start_[k + 1] ||
         cand_partial_start_[k] != cand_partial_start_[k + 1] ||
         cand_flush_start_[k] != cand_flush_start_[k + 1]) {
-      looked_for.push_back(k);
+      looked_for_.push_back(k);
     }
   }
-  const Pose2& mount = robot_T_laser;
-  const double mount_c = std::cos(mount.theta), mount_s = std::sin(mount.theta);
-  if (!looked_for.empty()) pool().ParallelFor(n, [&](int begin, int end) {
-    for (int i = begin; i < end; ++i) {
-      const double c = cos_theta_[i], s = sin_theta_[i];
-      const LaserFrame frame(Pose2(p_.x[i] + c * mount.x - s * mount.y,
-                                   p_.y[i] + s * mount.x + c * mount.y, p_.theta[i] + mount.theta),
-                             c * mount_c - s * mount_s, s * mount_c + c * mount_s);
-      const size_t row = Row(i);
-      for (const int k : looked_for) {
-        const Vec2 dv = doors_[k].hinge - frame.pose.translation();
-        if (dv.squaredNorm() > range2) continue;
-        double z;
-        if (prefiltered_) {
-          const int e0 = cand_end_start_[k], e1 = cand_end_start_[k + 1];
-          const int p0 = cand_partial_start_[k], p1 = cand_partial_start_[k + 1];
-          const int f0 = cand_flush_start_[k], f1 = cand_flush_start_[k + 1];
-          if (!MatchDoor(k, frame, mean_[row + k], cand_ends_.data() + e0, e1 - e0,
-                         cand_partial_.data() + p0, p1 - p0, cand_flush_.data() + f0, f1 - f0,
-                         &z)) {
-            continue;
-          }
-        } else if (!ObserveDoorFrom(k, frame, mean_[row + k], &z)) {
-          continue;
-        }
-        // The linear Kalman update of the door's opening angle.
-        double& m = mean_[row + k];
-        double& v = var_[row + k];
-        const double gain = v / (v + r);
-        m = std::clamp(m + gain * (z - m), doors_[k].opening_min_rad, doors_[k].opening_max_rad);
-        v = (1.0 - gain) * v;
-        observed_[row + k] = 1;
+  mount_ = robot_T_laser;
+  observed_.assign(static_cast<size_t>(size()) * doors_.size(), 0);
+  update_pending_ = true;
+}
+
+void DoorParticleFilter::UpdateDoors(int i, int trig) {
+  // Particle i's door filters from its pose; trig: the particle whose
+  // heading's cos and sin the importance loop left (the same heading).
+  if (looked_for_.empty()) return;
+  const double r = options_.observation_sigma_rad * options_.observation_sigma_rad;
+  const double range2 = options_.observation_range_m * options_.observation_range_m;
+  const Pose2& mount = mount_;
+  const double c = cos_theta_[trig], s = sin_theta_[trig];
+  const double mc = std::cos(mount.theta), ms = std::sin(mount.theta);
+  const LaserFrame frame(Pose2(p_.x[i] + c * mount.x - s * mount.y,
+                               p_.y[i] + s * mount.x + c * mount.y, p_.theta[i] + mount.theta),
+                         c * mc - s * ms, s * mc + c * ms);
+  const size_t row = Row(i);
+  for (const int k : looked_for_) {
+    const Vec2 dv = doors_[k].hinge - frame.pose.translation();
+    if (dv.squaredNorm() > range2) continue;
+    double z;
+    if (prefiltered_) {
+      const int e0 = cand_end_start_[k], e1 = cand_end_start_[k + 1];
+      const int p0 = cand_partial_start_[k], p1 = cand_partial_start_[k + 1];
+      const int f0 = cand_flush_start_[k], f1 = cand_flush_start_[k + 1];
+      if (!MatchDoor(k, frame, mean_[row + k], cand_ends_.data() + e0, e1 - e0,
+                     cand_partial_.data() + p0, p1 - p0, cand_flush_.data() + f0, f1 - f0, &z)) {
+        continue;
       }
+    } else if (!ObserveDoorFrom(k, frame, mean_[row + k], &z)) {
+      continue;
     }
-  });
+    // The linear Kalman update of the door's opening angle.
+    double& m = mean_[row + k];
+    double& v = var_[row + k];
+    const double gain = v / (v + r);
+    m = std::clamp(m + gain * (z - m), doors_[k].opening_min_rad, doors_[k].opening_max_rad);
+    v = (1.0 - gain) * v;
+    observed_[row + k] = 1;
+  }
+}
+
+void DoorParticleFilter::OnUpdated() {
+  if (update_pending_) {
+    pool().ParallelFor(size(), [&](int begin, int end) {
+      for (int i = begin; i < end; ++i) UpdateDoors(i, i);
+    });
+    update_pending_ = false;
+  }
   ComputeDoorEstimates();
 }
 
@@ -839,6 +853,7 @@ void DoorParticleFilter::OnStationaryScan(const LaserScan& scan, const Pose2& ro
   OnPredict(dt_s);
   ComputeHeadingTrig();
   OnWeighted(scan, robot_T_laser);
+  OnUpdated();
 }
 
 void DoorParticleFilter::ComputeHeadingTrig() {
@@ -885,14 +900,19 @@ void DoorParticleFilter::ComputeDoorEstimates() {
 
 void DoorParticleFilter::OnResample(const std::vector<int>& parents) {
   // Step 4: each new particle carries its parent's door filters (a row copy
-  // into the second buffer); injected particles start from the prior.
+  // into the second buffer); injected particles start from the prior. With
+  // this scan's door update pending (OnWeighted), only the first child of
+  // each parent copies the parent's row and is updated; its siblings then
+  // copy its row (low-variance resampling lists a parent's children
+  // together).
   const size_t d = doors_.size();
   const int n = static_cast<int>(parents.size());
   next_mean_.resize(static_cast<size_t>(n) * d);
   next_var_.resize(next_mean_.size());
+  auto first_child = [&](int m) { return m == 0 || parents[m] != parents[m - 1]; };
   for (int m = 0; m < n; ++m) {
     const int i = parents[m];
-    if (i < 0) continue;
+    if (i < 0 || (update_pending_ && !first_child(m))) continue;
     std::copy_n(mean_.begin() + Row(i), d, next_mean_.begin() + m * d);
     std::copy_n(var_.begin() + Row(i), d, next_var_.begin() + m * d);
   }
@@ -901,6 +921,22 @@ void DoorParticleFilter::OnResample(const std::vector<int>& parents) {
   for (int m = 0; m < n; ++m) {
     if (parents[m] < 0) SetPrior(m);
   }
+  if (!update_pending_) return;
+  observed_.assign(static_cast<size_t>(n) * d, 0);
+  first_children_.clear();
+  for (int m = 0; m < n; ++m) {
+    if (parents[m] >= 0 && first_child(m)) first_children_.push_back(m);
+  }
+  pool().ParallelFor(static_cast<int>(first_children_.size()), [&](int begin, int end) {
+    for (int j = begin; j < end; ++j) UpdateDoors(first_children_[j], parents[first_children_[j]]);
+  });
+  for (int m = 1; m < n; ++m) {
+    if (parents[m] < 0 || first_child(m)) continue;
+    std::copy_n(mean_.begin() + Row(m - 1), d, mean_.begin() + Row(m));
+    std::copy_n(var_.begin() + Row(m - 1), d, var_.begin() + Row(m));
+    std::copy_n(observed_.begin() + Row(m - 1), d, observed_.begin() + Row(m));
+  }
+  update_pending_ = false;
 }
 
 }  // namespace doornav::localization

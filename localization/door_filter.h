@@ -123,6 +123,7 @@ class DoorParticleFilter : public ParticleFilter {
   void AccumulateLogLikelihood(int begin, int end, double* log_lik) const override;
   void OnWeighted(const LaserScan& scan, const Pose2& robot_T_laser) override;
   void OnResample(const std::vector<int>& parents) override;
+  void OnUpdated() override;
   // While the robot stands, doors are still predicted and observed (their
   // Kalman filters updated per particle); poses and weights stay as they are.
   void OnStationaryScan(const LaserScan& scan, const Pose2& robot_T_laser, double dt_s) override;
@@ -147,6 +148,14 @@ class DoorParticleFilter : public ParticleFilter {
   void BuildDoorGrid();
   void BuildSegmentHash();
   void ComputeDoorEstimates();
+  // This scan's door state update (Step 3) for particle i, whose heading's
+  // cos and sin are those the importance loop left at index trig.
+  void UpdateDoors(int i, int trig);
+  // The update's door look-up: the doors with candidate segments, the laser
+  // mount, and whether the particles' door filters still await the scan.
+  std::vector<int> looked_for_, first_children_;
+  Pose2 mount_;
+  bool update_pending_ = false;
 
   std::vector<Door> doors_;
   DoorFilterOptions options_;

@@ -246,6 +246,8 @@ bool ParticleFilter::Update(const Pose2& odom, const LaserScan& scan, const Pose
     Resample(p_inject);
   }
   timings_.resample_ms = lap();
+  OnUpdated();
+  timings_.state_update_ms += lap();
   ++updates_;
   last_update_ms_ =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

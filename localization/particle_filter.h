@@ -71,6 +71,9 @@ struct MclOptions {
 };
 
 // Where an update's time went (milliseconds), for benchmarks and /metrics.
+// Milliseconds per step of the last full update. The door-aware filter's
+// door state update counts as state_update_ms, except when the update
+// resamples: then it runs on the particles drawn, inside resample_ms.
 struct UpdateTimings {
   double motion_ms = 0, importance_ms = 0, state_update_ms = 0, estimate_ms = 0,
          resample_ms = 0;
@@ -156,6 +159,8 @@ class ParticleFilter {
                                 double /*dt_s*/) {}
   // Resampling picked parents[i] for new particle i (-1: a fresh random one).
   virtual void OnResample(const std::vector<int>& /*parents*/) {}
+  // The update is complete (after resampling, if it resampled).
+  virtual void OnUpdated() {}
 
   // Robot-frame endpoints of the beams selected for this update.
   const std::vector<Vec2>& beam_points() const { return beam_points_; }
