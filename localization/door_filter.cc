@@ -131,13 +131,17 @@ void DoorParticleFilter::OnPredict(double dt_s) {
   const int n = size();
   cos_theta_.resize(n);
   sin_theta_.resize(n);
+  variance_cap_.resize(doors_.size());
   for (int k = 0; k < num_doors(); ++k) {
     const double span = doors_[k].opening_max_rad - doors_[k].opening_min_rad;
-    const double cap = std::pow(options_.initial_std_fraction * span, 2);
-    for (int i = 0; i < n; ++i) {
-      double& v = var_[Row(i) + k];
-      v = std::min(v + q, cap);
-    }
+    variance_cap_[k] = std::pow(options_.initial_std_fraction * span, 2);
+  }
+  // Row by row (the rows are contiguous: the loop vectorises).
+  const size_t nd = doors_.size();
+  const double* cap = variance_cap_.data();
+  for (int i = 0; i < n; ++i) {
+    double* v = var_.data() + Row(i);
+    for (size_t k = 0; k < nd; ++k) v[k] = std::min(v[k] + q, cap[k]);
   }
 }
 
@@ -386,6 +390,14 @@ void DoorParticleFilter::AccumulateLogLikelihood(int begin, int end, double* log
     // At most a triple per door a cell lists, for every door beam.
     const size_t most = static_cast<size_t>(block_end - block) * nb * max_cell_doors_;
     if (triples.slot.size() < most) triples.Resize(most);
+    float* __restrict t_vx = triples.vx.data();
+    float* __restrict t_vy = triples.vy.data();
+    float* __restrict t_delta = triples.delta.data();
+    float* __restrict t_length = triples.length.data();
+    float* __restrict t_var = triples.var.data();
+    float* __restrict t_static = triples.static_term.data();
+    int* __restrict t_slot = triples.slot.data();
+    int* __restrict t_particle = triples.particle.data();
     size_t n = 0;  // triples
     int slot = 0;
     for (int i = block; i < block_end; ++i) {
@@ -399,29 +411,36 @@ void DoorParticleFilter::AccumulateLogLikelihood(int begin, int end, double* log
         sum += f.LogLikelihood(px + c * q.x() - s * q.y(), py + s * q.x() + c * q.y());
       }
       int n_door = 0;
+      // (Stores through restrict pointers: the compiler need not reload the
+      // field's and the door grid's parameters after each.)
+      double* __restrict beam_static = end_static.data();
+      int* __restrict beam_cells = beam_cell.data();
+      int* __restrict listed_beams = door_beams.data();
+      const uint8_t* listed = door_cell_listed_.data();
+      const int grid_w = door_grid_w_;
       for (size_t b = 0; b < nb; ++b) {
         const double ex = px + c * pts[b].x() - s * pts[b].y();
         const double ey = py + s * pts[b].x() + c * pts[b].y();
         int ix = 0, iy = 0;
         const bool inside = f.Locate(ex, ey, &ix, &iy);
         const double best = inside ? f.LogLikelihoodAt(ix, iy) : f.log_p_outside();
-        const int cell = (iy >> kDoorGridShift) * door_grid_w_ + (ix >> kDoorGridShift);
+        const int cell = (iy >> kDoorGridShift) * grid_w + (ix >> kDoorGridShift);
         sum += best;
-        end_static[b] = best;
-        beam_cell[b] = cell;
+        beam_static[b] = best;
+        beam_cells[b] = cell;
         // A door term is at most log(z_hit + z_rand / z_max), the static
         // term's maximum: an endpoint that already lies on a wall (within
         // ~3 cm) is not explained noticeably better by a leaf, and most cells
         // have no door.
-        door_beams[n_door] = static_cast<int>(b);
-        n_door += inside & door_cell_listed_[cell] & (best < near_max);
+        listed_beams[n_door] = static_cast<int>(b);
+        n_door += inside & listed[cell] & (best < near_max);
       }
       log_lik[i] += sum;
       for (int m = 0; m < n_door; ++m, ++slot) {
-        const int b = door_beams[m];
+        const int b = listed_beams[m];
         const double ex = px + c * pts[b].x() - s * pts[b].y();
         const double ey = py + s * pts[b].x() + c * pts[b].y();
-        const int cell = beam_cell[b];
+        const int cell = beam_cells[b];
         // The door the plan found alone near this beam, else the cell's list.
         const int only = door_point_door_[b];
         const int* first = only >= 0 ? &door_point_door_[b] : &door_cell_doors_[door_cell_start_[cell]];
@@ -431,14 +450,14 @@ void DoorParticleFilter::AccumulateLogLikelihood(int begin, int end, double* log
           const Door& d = doors_[k];
           const Vec2& r = ref_dir_[k];
           const double vx = ex - d.hinge.x(), vy = ey - d.hinge.y();
-          triples.vx[n] = static_cast<float>(r.x() * vx + r.y() * vy);
-          triples.vy[n] = static_cast<float>(r.x() * vy - r.y() * vx);
-          triples.delta[n] = static_cast<float>(mean_[row + k] - ref_angle_[k]);
-          triples.length[n] = static_cast<float>(d.length_m);
-          triples.var[n] = static_cast<float>(var_[row + k]);
-          triples.static_term[n] = static_cast<float>(end_static[b]);
-          triples.slot[n] = slot;
-          triples.particle[n] = i;
+          t_vx[n] = static_cast<float>(r.x() * vx + r.y() * vy);
+          t_vy[n] = static_cast<float>(r.x() * vy - r.y() * vx);
+          t_delta[n] = static_cast<float>(mean_[row + k] - ref_angle_[k]);
+          t_length[n] = static_cast<float>(d.length_m);
+          t_var[n] = static_cast<float>(var_[row + k]);
+          t_static[n] = static_cast<float>(beam_static[b]);
+          t_slot[n] = slot;
+          t_particle[n] = i;
         }
       }
     }

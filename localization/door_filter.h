@@ -160,6 +160,7 @@ class DoorParticleFilter : public ParticleFilter {
   std::vector<Door> doors_;
   DoorFilterOptions options_;
   std::vector<double> mean_, var_, next_mean_, next_var_;
+  std::vector<double> variance_cap_;  // per door: the initial belief's variance
   Vec2 LeafDirection(int door, double angle_rad) const {
     const double phi = doors_[door].closed_heading_rad + angle_rad;
     return {std::cos(phi), std::sin(phi)};
