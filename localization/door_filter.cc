@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "core/geometry.h"
+#include "localization/door_term.h"
 
 namespace doornav::localization {
 
@@ -140,62 +141,12 @@ void DoorParticleFilter::OnPredict(double dt_s) {
   const size_t nd = doors_.size();
   const double* cap = variance_cap_.data();
   for (int i = 0; i < n; ++i) {
-    double* v = var_.data() + Row(i);
-    for (size_t k = 0; k < nd; ++k) v[k] = std::min(v[k] + q, cap[k]);
+    float* v = var_.data() + Row(i);
+    for (size_t k = 0; k < nd; ++k) v[k] = static_cast<float>(std::min(v[k] + q, cap[k]));
   }
 }
 
 namespace {
-
-// Polynomials below are evaluated by Estrin's scheme (pairs, then pairs of
-// pairs) rather than Horner's: the door term's latency, not its arithmetic,
-// bounds the vectorised loop.
-
-// ln y for normal y > 0 in float, without libm or a division: the exponent
-// of y, and ln m for its mantissa m in [1, 2) by a degree-6 polynomial in
-// t = m - 1 interpolating at the Chebyshev nodes (absolute error < 2e-6).
-[[gnu::always_inline]] inline float FastLog(float y) {
-  uint32_t bits;
-  std::memcpy(&bits, &y, sizeof bits);
-  const int e = static_cast<int>(bits >> 23) - 127;
-  bits = (bits & 0x007fffffu) | 0x3f800000u;
-  float m;
-  std::memcpy(&m, &bits, sizeof m);
-  const float t = m - 1.0f, t2 = t * t, t4 = t2 * t2;
-  const float p01 = 1.69366266e-6f + 0.999832595f * t;
-  const float p23 = -0.497203331f + 0.315041280f * t;
-  const float p45 = -0.189019548f + 0.0815231776f * t;
-  const float p = (p01 + p23 * t2) + (p45 - 0.0170296106f * t2) * t4;
-  return static_cast<float>(e) * 0.69314718f + p;
-}
-
-// e^-z for z >= 0 in float (z clamped at 60, ~1e-26, short of the slow
-// subnormals): 2^y with y = -z log2(e) split into an integer k and f in
-// (-1/2, 1/2], 2^f by its Taylor series to degree 5 (relative error < 3e-6).
-[[gnu::always_inline]] inline float FastExpNeg(float z) {
-  const float y = -1.44269504f * std::min(z, 60.0f);
-  const int k = static_cast<int>(y - 0.5f);  // truncation: ceil(y - 1/2) as y <= 0
-  const float f = (y - static_cast<float>(k)) * 0.693147181f, f2 = f * f;
-  const float p = ((1.0f + f) + (0.5f + f * (1.0f / 6)) * f2) +
-                  ((1.0f / 24) + f * (1.0f / 120)) * (f2 * f2);
-  const uint32_t bits = static_cast<uint32_t>(k + 127) << 23;
-  float scale;
-  std::memcpy(&scale, &bits, sizeof scale);
-  return p * scale;
-}
-
-// cos a and sin a for |a| <= pi in float: those of a / 2 by their Taylor
-// series (to degree 10 and 9: error < 5e-6 at pi / 2), then the double-angle
-// formulas.
-[[gnu::always_inline]] inline void CosSin(float a, float* c, float* s) {
-  const float h = 0.5f * a, h2 = h * h, h4 = h2 * h2, h8 = h4 * h4;
-  const float ch = ((1.0f - 0.5f * h2) + (1.0f / 24 - (1.0f / 720) * h2) * h4) +
-                   ((1.0f / 40320 - (1.0f / 3628800) * h2) * h8);
-  const float sh = h * (((1.0f - (1.0f / 6) * h2) + (1.0f / 120 - (1.0f / 5040) * h2) * h4) +
-                        (1.0f / 362880) * h8);
-  *c = ch * ch - sh * sh;
-  *s = 2.0f * sh * ch;
-}
 
 // Distance from a point (v = point - hinge) to door d's leaf centre line with
 // direction u, and its derivative with respect to the opening angle: zero
@@ -219,15 +170,6 @@ inline double LeafLineDistance(const Door& d, const Vec2& u, double vx, double v
 }
 
 }  // namespace
-
-[[gnu::always_inline]] inline float DoorTermModel::LogLikelihood(float dist, float dd2, float var,
-                                                                float* q) const {
-  // z_hit exp(-q) / sqrt(1 + x): the exponential and the square root are
-  // independent, which shortens the chain the loop waits on.
-  const float x = dd2 * var * inv_sigma2;
-  *q = dist * dist * inv_sigma2 / (2.0f * (1.0f + x));
-  return FastLog(z_hit * FastExpNeg(*q) / std::sqrt(1.0f + x) + floor);
-}
 
 double DoorParticleFilter::DoorTermLogLikelihood(double dist_m, double dd, double angle_var) const {
   float q;
@@ -278,11 +220,6 @@ struct DoorTriples {
 // the program loads.
 __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4"))) void DoorTermGains(
     const DoorTermModel& model, DoorTriples* tr, size_t n) {
-  // Without branches: the nearest point of the leaf's centre line is the
-  // hinge, a point along it, or its free end as the projection t falls
-  // before, on or beyond it. With the clamped projection tc the distance is
-  // |v - tc u|, and (d dist / d a)^2 = tc^2 s^2 / |v - tc u|^2 for the cross
-  // product s (beside the leaf |v - tc u| = |s|, leaving the lever arm tc^2).
   // The gain over the static term is what maximum-likelihood association
   // adds; beyond 3 sigma (q > 4.5) the door term is no better than the
   // uniform floor, which the static term already matches, and adds nothing.
@@ -296,13 +233,8 @@ __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4"))) vo
   for (size_t j = 0; j < n; ++j) {
     float ux, uy;  // the leaf's direction at the particle's mean angle
     CosSin(delta[j], &ux, &uy);
-    const float t = ux * vx[j] + uy * vy[j];
-    const float s = ux * vy[j] - uy * vx[j];
-    const float tc = std::min(std::max(t, 0.0f), len[j]);
-    const float wx = vx[j] - tc * ux, wy = vy[j] - tc * uy;
-    const float d2 = wx * wx + wy * wy;
-    const float dd2 = tc * tc * std::min(1.0f, s * s / std::max(d2, 1e-30f));
-    const float dist = std::max(0.0f, std::sqrt(d2) - model.half_thick);
+    float dist, dd2;
+    LeafGeometry(vx[j], vy[j], ux, uy, len[j], model.half_thick, &dist, &dd2);
     float q;
     const float log_p = model.LogLikelihood(dist, dd2, var[j], &q);
     // (A 0/1 factor rather than a choice, which GCC does not vectorize.)
@@ -848,11 +780,11 @@ void DoorParticleFilter::UpdateDoors(int i, int trig) {
       continue;
     }
     // The linear Kalman update of the door's opening angle.
-    double& m = mean_[row + k];
-    double& v = var_[row + k];
+    const double m = mean_[row + k], v = var_[row + k];
     const double gain = v / (v + r);
-    m = std::clamp(m + gain * (z - m), doors_[k].opening_min_rad, doors_[k].opening_max_rad);
-    v = (1.0 - gain) * v;
+    mean_[row + k] = static_cast<float>(
+        std::clamp(m + gain * (z - m), doors_[k].opening_min_rad, doors_[k].opening_max_rad));
+    var_[row + k] = static_cast<float>((1.0 - gain) * v);
     observed_[row + k] = 1;
   }
 }
@@ -893,8 +825,8 @@ void DoorParticleFilter::ComputeDoorEstimates() {
   std::vector<double> sum_m(nd, 0.0), sum_m2(nd, 0.0), sum_obs(nd, 0.0);
   const bool have_observed = !observed_.empty();
   for (int i = 0; i < n; ++i) {
-    const double* m = mean_.data() + Row(i);
-    const double* v = var_.data() + Row(i);
+    const float* m = mean_.data() + Row(i);
+    const float* v = var_.data() + Row(i);
     for (size_t k = 0; k < nd; ++k) {
       sum_m[k] += w[i] * m[k];
       sum_m2[k] += w[i] * (v[k] + m[k] * m[k]);

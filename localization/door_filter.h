@@ -7,6 +7,7 @@
 
 #include "core/door.h"
 #include "core/line_extraction.h"
+#include "localization/door_term.h"
 #include "localization/particle_filter.h"
 
 namespace doornav::localization {
@@ -65,22 +66,12 @@ struct DoorEstimate {
   double observed_weight = 0.0;  // weight share of particles that observed it this update
 };
 
-// The door term of Eqs. (5)-(6): with var = sigma_hit^2 (1 + x),
-// x = (d dist / d a)^2 var(a) / sigma_hit^2, and q = dist^2 / (2 var), the
-// end-point model log(z_hit sqrt(sigma_hit^2 / var) exp(-q) + z_rand / z_max),
-// computed in float with polynomial exp and log (error < 1e-5; the static
-// field itself is quantised in steps of ~0.02), four beams at a time.
-struct DoorTermModel {
-  float z_hit = 0, floor = 0, half_thick = 0, inv_sigma2 = 0;
-  // q and log p for an endpoint dist from the leaf face, dd2 = (d dist /
-  // d a)^2 and var = var(a).
-  inline float LogLikelihood(float dist, float dd2, float var, float* q) const;
-};
 
 // The Rao-Blackwellized particle filter of Sec. IV: particles over the
 // trajectory, and per particle and door a 1-D Kalman filter (mean, variance)
-// over the door's opening angle (Eq. 3). Door states are flat arrays
-// (particles x doors), copied row by row into a second buffer on resampling.
+// over the door's opening angle (Eq. 3). Door states are flat arrays of
+// float (particles x doors), copied row by row into a second buffer on
+// resampling.
 class DoorParticleFilter : public ParticleFilter {
  public:
   DoorParticleFilter(const OccupancyGrid& static_grid, std::vector<Door> doors,
@@ -106,8 +97,8 @@ class DoorParticleFilter : public ParticleFilter {
 
   // The door term of Eqs. (5)-(6), log p, for an endpoint dist_m from the
   // leaf face where d dist / d angle is d_dist_d_angle and the angle's
-  // variance angle_var_rad2: computed as the importance loop computes it (the
-  // tabulated end-point model), for tests against LikelihoodField's.
+  // variance angle_var_rad2: computed as the importance loop computes it
+  // (DoorTermModel), for tests against LikelihoodField's.
   double DoorTermLogLikelihood(double dist_m, double d_dist_d_angle, double angle_var_rad2) const;
 
   // The angle observation the scan's segments give of door k from laser pose
@@ -159,7 +150,7 @@ class DoorParticleFilter : public ParticleFilter {
 
   std::vector<Door> doors_;
   DoorFilterOptions options_;
-  std::vector<double> mean_, var_, next_mean_, next_var_;
+  std::vector<float> mean_, var_, next_mean_, next_var_;  // float: a row copies in half the time
   std::vector<double> variance_cap_;  // per door: the initial belief's variance
   Vec2 LeafDirection(int door, double angle_rad) const {
     const double phi = doors_[door].closed_heading_rad + angle_rad;
