@@ -30,12 +30,14 @@ DoorParticleFilter::DoorParticleFilter(const OccupancyGrid& static_grid, std::ve
   ref_angle_.assign(doors_.size(), 0.0);
   ref_dir_.resize(doors_.size());
   for (int k = 0; k < num_doors(); ++k) ref_dir_[k] = LeafDirection(k, 0.0);
+  // Rows padded to whole 16-byte pieces (4 floats): a row copies inline.
+  stride_ = (doors_.size() + 3) / 4 * 4;
   const size_t cap = static_cast<size_t>(std::max(mcl.max_particles, mcl.min_particles));
-  mean_.reserve(cap * doors_.size());
-  var_.reserve(cap * doors_.size());
-  next_mean_.reserve(cap * doors_.size());
-  next_var_.reserve(cap * doors_.size());
-  observed_.reserve(cap * doors_.size());
+  mean_.reserve(cap * stride_);
+  var_.reserve(cap * stride_);
+  next_mean_.reserve(cap * stride_);
+  next_var_.reserve(cap * stride_);
+  observed_.reserve(cap * stride_);
 }
 
 void DoorParticleFilter::BuildDoorGrid() {
@@ -118,8 +120,8 @@ void DoorParticleFilter::SetPrior(int particle) {
 }
 
 void DoorParticleFilter::OnInit(int n) {
-  mean_.resize(static_cast<size_t>(n) * doors_.size());
-  var_.resize(mean_.size());
+  mean_.assign(static_cast<size_t>(n) * stride_, 0.0f);
+  var_.assign(mean_.size(), 0.0f);
   observed_.assign(mean_.size(), 0);
   for (int i = 0; i < n; ++i) SetPrior(i);
   ComputeDoorEstimates();
@@ -201,17 +203,14 @@ namespace {
 // four at a time. vx, vy: the endpoint relative to the hinge in the frame of
 // the door's reference leaf direction (its estimate at the last update);
 // delta: the particle's mean angle less that reference; static_term: the beam's
-// static log-likelihood; slot: the (particle, beam) the triple belongs to (a
-// beam near two doors has two triples, next to each other).
+// static log-likelihood. A particle's triples are contiguous, and so are a
+// beam's (a beam near two doors has two, next to each other).
 struct DoorTriples {
   std::vector<float> vx, vy, delta, length, var, static_term, gain;
-  std::vector<int> slot, particle;
   void Resize(size_t n) {
     for (std::vector<float>* v : {&vx, &vy, &delta, &length, &var, &static_term, &gain}) {
       v->resize(n);
     }
-    slot.resize(n);
-    particle.resize(n);
   }
 };
 
@@ -245,10 +244,39 @@ __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4"))) vo
 
 }  // namespace
 
+DoorParticleFilter::CloudBound DoorParticleFilter::BoundCloud() const {
+  // The centre: the middle of the positions' bounding box and of the
+  // headings' range (measured from particle 0's, so a cloud straddling +-pi
+  // is one range). Every pose lies within r of it and its heading within
+  // dtheta, so a point q in the robot frame lands, for any particle, within
+  // r + |q| dtheta of where the centre puts it (|R(a) q - R(b) q| <= |q| |a - b|).
+  CloudBound b;
+  const int n = size();
+  if (n == 0) return b;
+  double x0 = p_.x[0], x1 = x0, y0 = p_.y[0], y1 = y0, a0 = 0.0, a1 = 0.0;
+  for (int i = 1; i < n; ++i) {
+    x0 = std::min(x0, p_.x[i]);
+    x1 = std::max(x1, p_.x[i]);
+    y0 = std::min(y0, p_.y[i]);
+    y1 = std::max(y1, p_.y[i]);
+    const double a = AngleDiff(p_.theta[i], p_.theta[0]);
+    a0 = std::min(a0, a);
+    a1 = std::max(a1, a);
+  }
+  b.centre = Pose2(0.5 * (x0 + x1), 0.5 * (y0 + y1), NormalizeAngle(p_.theta[0] + 0.5 * (a0 + a1)));
+  double r2 = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double dx = p_.x[i] - b.centre.x, dy = p_.y[i] - b.centre.y;
+    r2 = std::max(r2, dx * dx + dy * dy);
+  }
+  b.r_m = std::sqrt(r2);
+  b.dtheta_rad = 0.5 * (a1 - a0);
+  return b;
+}
+
 void DoorParticleFilter::OnBeamsSelected() {
-  // Bound the cloud around particle 0: every robot pose lies within r of
-  // its position and its heading within dtheta, so beam b's endpoint (robot
-  // frame q_b) lands within r + |q_b| dtheta of where particle 0 puts it. A
+  // With the cloud bounded (BoundCloud), beam b's endpoint (robot frame q_b)
+  // lands within r + |q_b| dtheta of where the cloud's centre puts it. A
   // beam whose disc around that point meets no door-listed cell cannot get
   // a door term from any particle. (The cells of larger discs are not
   // searched: those beams simply keep the per-particle test.)
@@ -257,13 +285,9 @@ void DoorParticleFilter::OnBeamsSelected() {
   door_points_.clear();
   door_point_door_.clear();
   const int n = size();
-  double r2 = 0.0, dtheta = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const double dx = p_.x[i] - p_.x[0], dy = p_.y[i] - p_.y[0];
-    r2 = std::max(r2, dx * dx + dy * dy);
-    dtheta = std::max(dtheta, std::abs(AngleDiff(p_.theta[i], p_.theta[0])));
-  }
-  const double r = std::sqrt(r2);
+  const CloudBound cloud = BoundCloud();
+  const double r = cloud.r_m, dtheta = cloud.dtheta_rad;
+  const Pose2& centre = cloud.centre;
   constexpr double kMaxSearchedSlack = 1.0;  // m
   for (const Vec2& q : pts) {
     const double slack = r + q.norm() * dtheta;
@@ -273,8 +297,8 @@ void DoorParticleFilter::OnBeamsSelected() {
     constexpr int kNone = -2, kMany = -1;
     int door = n == 0 || slack > kMaxSearchedSlack ? kMany : kNone;
     if (door == kNone) {
-      const double c = std::cos(p_.theta[0]), s = std::sin(p_.theta[0]);
-      const double ex = p_.x[0] + c * q.x() - s * q.y(), ey = p_.y[0] + s * q.x() + c * q.y();
+      const double c = std::cos(centre.theta), s = std::sin(centre.theta);
+      const double ex = centre.x + c * q.x() - s * q.y(), ey = centre.y + s * q.x() + c * q.y();
       // The door-grid cells the disc's bounding box touches (one field cell
       // of margin for the rounding of field indices).
       const double m = slack + field().resolution();
@@ -313,26 +337,46 @@ void DoorParticleFilter::AccumulateLogLikelihood(int begin, int end, double* log
   thread_local std::vector<double> end_static;
   thread_local std::vector<int> door_beams, beam_cell;
   thread_local DoorTriples triples;
+  // Per particle of the block, where its triples start; the beams with more
+  // than one triple (first triple, count).
+  constexpr int kBlock = 64;
+  std::array<size_t, kBlock + 1> particle_start;
+  thread_local std::vector<std::pair<size_t, size_t>> shared_beams;
   end_static.resize(nb);
   door_beams.resize(nb);
   beam_cell.resize(nb);
-  constexpr int kBlock = 64;
+  // What the loops read, in locals: nothing in them allocates or calls out,
+  // so the compiler keeps these in registers rather than reloading them.
+  const Vec2* const points = pts.data();
+  const int* const point_door = door_point_door_.data();
+  const int* const cell_start = door_cell_start_.data();
+  const int* const cell_doors = door_cell_doors_.data();
+  const uint8_t* const listed = door_cell_listed_.data();
+  const Door* const doors = doors_.data();
+  const Vec2* const ref_dir = ref_dir_.data();
+  const double* const ref_angle = ref_angle_.data();
+  const float* const means = mean_.data();
+  const float* const vars = var_.data();
+  const int grid_w = door_grid_w_;
+  double* const beam_static = end_static.data();
+  int* const beam_cells = beam_cell.data();
+  int* const listed_beams = door_beams.data();
   for (int block = begin; block < end; block += kBlock) {
     const int block_end = std::min(end, block + kBlock);
     // At most a triple per door a cell lists, for every door beam.
     const size_t most = static_cast<size_t>(block_end - block) * nb * max_cell_doors_;
-    if (triples.slot.size() < most) triples.Resize(most);
-    float* __restrict t_vx = triples.vx.data();
-    float* __restrict t_vy = triples.vy.data();
-    float* __restrict t_delta = triples.delta.data();
-    float* __restrict t_length = triples.length.data();
-    float* __restrict t_var = triples.var.data();
-    float* __restrict t_static = triples.static_term.data();
-    int* __restrict t_slot = triples.slot.data();
-    int* __restrict t_particle = triples.particle.data();
-    size_t n = 0;  // triples
-    int slot = 0;
+    if (triples.vx.size() < most) triples.Resize(most);
+    if (shared_beams.size() < most) shared_beams.resize(most);
+    float* const t_vx = triples.vx.data();
+    float* const t_vy = triples.vy.data();
+    float* const t_delta = triples.delta.data();
+    float* const t_length = triples.length.data();
+    float* const t_var = triples.var.data();
+    float* const t_static = triples.static_term.data();
+    std::pair<size_t, size_t>* const shared = shared_beams.data();
+    size_t n = 0, n_shared = 0;  // triples, beams with more than one
     for (int i = block; i < block_end; ++i) {
+      particle_start[i - block] = n;
       const double c = std::cos(p_.theta[i]), s = std::sin(p_.theta[i]);
       cos_theta_[i] = c;
       sin_theta_[i] = s;
@@ -343,16 +387,9 @@ void DoorParticleFilter::AccumulateLogLikelihood(int begin, int end, double* log
         sum += f.LogLikelihood(px + c * q.x() - s * q.y(), py + s * q.x() + c * q.y());
       }
       int n_door = 0;
-      // (Stores through restrict pointers: the compiler need not reload the
-      // field's and the door grid's parameters after each.)
-      double* __restrict beam_static = end_static.data();
-      int* __restrict beam_cells = beam_cell.data();
-      int* __restrict listed_beams = door_beams.data();
-      const uint8_t* listed = door_cell_listed_.data();
-      const int grid_w = door_grid_w_;
       for (size_t b = 0; b < nb; ++b) {
-        const double ex = px + c * pts[b].x() - s * pts[b].y();
-        const double ey = py + s * pts[b].x() + c * pts[b].y();
+        const double ex = px + c * points[b].x() - s * points[b].y();
+        const double ey = py + s * points[b].x() + c * points[b].y();
         int ix = 0, iy = 0;
         const bool inside = f.Locate(ex, ey, &ix, &iy);
         const double best = inside ? f.LogLikelihoodAt(ix, iy) : f.log_p_outside();
@@ -368,31 +405,31 @@ void DoorParticleFilter::AccumulateLogLikelihood(int begin, int end, double* log
         n_door += inside & listed[cell] & (best < near_max);
       }
       log_lik[i] += sum;
-      for (int m = 0; m < n_door; ++m, ++slot) {
+      for (int m = 0; m < n_door; ++m) {
         const int b = listed_beams[m];
-        const double ex = px + c * pts[b].x() - s * pts[b].y();
-        const double ey = py + s * pts[b].x() + c * pts[b].y();
+        const double ex = px + c * points[b].x() - s * points[b].y();
+        const double ey = py + s * points[b].x() + c * points[b].y();
         const int cell = beam_cells[b];
         // The door the plan found alone near this beam, else the cell's list.
-        const int only = door_point_door_[b];
-        const int* first = only >= 0 ? &door_point_door_[b] : &door_cell_doors_[door_cell_start_[cell]];
-        const int* last = only >= 0 ? first + 1 : &door_cell_doors_[door_cell_start_[cell + 1]];
+        const int only = point_door[b];
+        const int* first = only >= 0 ? point_door + b : cell_doors + cell_start[cell];
+        const int* last = only >= 0 ? first + 1 : cell_doors + cell_start[cell + 1];
+        if (last - first > 1) shared[n_shared++] = {n, static_cast<size_t>(last - first)};
+        const float static_term = static_cast<float>(beam_static[b]);
         for (const int* it = first; it != last; ++it, ++n) {
           const int k = *it;
-          const Door& d = doors_[k];
-          const Vec2& r = ref_dir_[k];
-          const double vx = ex - d.hinge.x(), vy = ey - d.hinge.y();
+          const Vec2& r = ref_dir[k];
+          const double vx = ex - doors[k].hinge.x(), vy = ey - doors[k].hinge.y();
           t_vx[n] = static_cast<float>(r.x() * vx + r.y() * vy);
           t_vy[n] = static_cast<float>(r.x() * vy - r.y() * vx);
-          t_delta[n] = static_cast<float>(mean_[row + k] - ref_angle_[k]);
-          t_length[n] = static_cast<float>(d.length_m);
-          t_var[n] = static_cast<float>(var_[row + k]);
-          t_static[n] = static_cast<float>(beam_static[b]);
-          t_slot[n] = slot;
-          t_particle[n] = i;
+          t_delta[n] = static_cast<float>(means[row + k] - ref_angle[k]);
+          t_length[n] = static_cast<float>(doors[k].length_m);
+          t_var[n] = vars[row + k];
+          t_static[n] = static_term;
         }
       }
     }
+    particle_start[block_end - block] = n;
     if (n == 0) continue;
     // Eqs. (4)-(6) for the block's triples: each endpoint's distance to the
     // leaf at the particle's mean angle, the angle marginalised to first
@@ -401,13 +438,18 @@ void DoorParticleFilter::AccumulateLogLikelihood(int begin, int end, double* log
     DoorTermGains(door_term_, &triples, n);
     // Maximum-likelihood association between the static map and each door
     // near the beam: the hinge is both a grid cell and a leaf end, and the
-    // better of the two counts it once. A beam's triples lie side by side.
-    for (size_t j = 0; j < n; ++j) {
-      if (j + 1 < n && triples.slot[j + 1] == triples.slot[j]) {
-        triples.gain[j + 1] = std::max(triples.gain[j + 1], triples.gain[j]);
-        continue;
-      }
-      log_lik[triples.particle[j]] += triples.gain[j];
+    // better of the two counts it once: a beam near several doors keeps its
+    // best gain.
+    float* gain = triples.gain.data();
+    for (size_t j = 0; j < n_shared; ++j) {
+      const auto [first, count] = shared[j];
+      gain[first] = *std::max_element(gain + first, gain + first + count);
+      std::fill_n(gain + first + 1, count - 1, 0.0f);
+    }
+    for (int i = block; i < block_end; ++i) {
+      double sum = 0.0;
+      for (size_t j = particle_start[i - block]; j < particle_start[i - block + 1]; ++j) sum += gain[j];
+      log_lik[i] += sum;
     }
   }
 }
@@ -641,27 +683,22 @@ bool DoorParticleFilter::MatchDoor(int k, const Frame& frame, double prior, cons
 }
 
 void DoorParticleFilter::PrefilterCandidates(const Pose2& robot_T_laser) {
-  // Bound the whole particle cloud around one reference particle: every
-  // particle's laser lies within r_m of the reference laser and its heading
-  // within dtheta. A scan point p then lands, for any particle, within
-  // r_m + |p| dtheta of where the reference puts it, so a segment that is
-  // farther than that from a door's hinge cannot match the door for any
-  // particle. In tracking this leaves each door a handful of candidates (or
-  // none); a spread-out cloud (global localization) uses the hash instead.
+  // Bound the whole particle cloud (BoundCloud): every particle's laser
+  // lies within r_m of the centre's laser and its heading within dtheta. A
+  // scan point p then lands, for any particle, within r_m + |p| dtheta of
+  // where the centre puts it, so a segment that is farther than that from a
+  // door's hinge cannot match the door for any particle. In tracking this
+  // leaves each door a handful of candidates (or none); a spread-out cloud
+  // (global localization) uses the hash instead.
   prefiltered_ = false;
-  const int n = size();
-  if (n == 0) return;
-  const Pose2 ref = Pose2(p_.x[0], p_.y[0], p_.theta[0]) * robot_T_laser;
+  if (size() == 0) return;
+  const CloudBound cloud = BoundCloud();
+  const Pose2 ref = cloud.centre * robot_T_laser;
   const double c = std::cos(ref.theta), s = std::sin(ref.theta);
-  double r2 = 0.0, dtheta = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const double dx = p_.x[i] - p_.x[0], dy = p_.y[i] - p_.y[0];
-    r2 = std::max(r2, dx * dx + dy * dy);
-    dtheta = std::max(dtheta, std::abs(AngleDiff(p_.theta[i], p_.theta[0])));
-  }
+  const double dtheta = cloud.dtheta_rad;
   // Laser positions differ by the robot offsets plus the mount's arm turned
   // by the heading difference (at most |mount| * dtheta).
-  const double r = std::sqrt(r2) + robot_T_laser.translation().norm() * dtheta;
+  const double r = cloud.r_m + robot_T_laser.translation().norm() * dtheta;
   if (r > options_.prefilter_max_spread_m || dtheta > options_.prefilter_max_spread_rad) return;
   prefiltered_ = true;
   auto to_map = [&](const Vec2& p) {
@@ -747,7 +784,9 @@ void DoorParticleFilter::OnWeighted(const LaserScan& scan, const Pose2& robot_T_
     }
   }
   mount_ = robot_T_laser;
-  observed_.assign(static_cast<size_t>(size()) * doors_.size(), 0);
+  mount_cos_ = std::cos(robot_T_laser.theta);
+  mount_sin_ = std::sin(robot_T_laser.theta);
+  observed_.assign(static_cast<size_t>(size()) * stride_, 0);
   update_pending_ = true;
 }
 
@@ -759,7 +798,7 @@ void DoorParticleFilter::UpdateDoors(int i, int trig) {
   const double range2 = options_.observation_range_m * options_.observation_range_m;
   const Pose2& mount = mount_;
   const double c = cos_theta_[trig], s = sin_theta_[trig];
-  const double mc = std::cos(mount.theta), ms = std::sin(mount.theta);
+  const double mc = mount_cos_, ms = mount_sin_;
   const LaserFrame frame(Pose2(p_.x[i] + c * mount.x - s * mount.y,
                                p_.y[i] + s * mount.x + c * mount.y, p_.theta[i] + mount.theta),
                          c * mc - s * ms, s * mc + c * ms);
@@ -856,16 +895,15 @@ void DoorParticleFilter::OnResample(const std::vector<int>& parents) {
   // each parent copies the parent's row and is updated; its siblings then
   // copy its row (low-variance resampling lists a parent's children
   // together).
-  const size_t d = doors_.size();
   const int n = static_cast<int>(parents.size());
-  next_mean_.resize(static_cast<size_t>(n) * d);
+  next_mean_.resize(static_cast<size_t>(n) * stride_);
   next_var_.resize(next_mean_.size());
   auto first_child = [&](int m) { return m == 0 || parents[m] != parents[m - 1]; };
   for (int m = 0; m < n; ++m) {
     const int i = parents[m];
     if (i < 0 || (update_pending_ && !first_child(m))) continue;
-    std::copy_n(mean_.begin() + Row(i), d, next_mean_.begin() + m * d);
-    std::copy_n(var_.begin() + Row(i), d, next_var_.begin() + m * d);
+    CopyRow(mean_.data() + Row(i), next_mean_.data() + Row(m));
+    CopyRow(var_.data() + Row(i), next_var_.data() + Row(m));
   }
   std::swap(mean_, next_mean_);
   std::swap(var_, next_var_);
@@ -873,7 +911,7 @@ void DoorParticleFilter::OnResample(const std::vector<int>& parents) {
     if (parents[m] < 0) SetPrior(m);
   }
   if (!update_pending_) return;
-  observed_.assign(static_cast<size_t>(n) * d, 0);
+  observed_.assign(static_cast<size_t>(n) * stride_, 0);
   first_children_.clear();
   for (int m = 0; m < n; ++m) {
     if (parents[m] >= 0 && first_child(m)) first_children_.push_back(m);
@@ -883,9 +921,9 @@ void DoorParticleFilter::OnResample(const std::vector<int>& parents) {
   });
   for (int m = 1; m < n; ++m) {
     if (parents[m] < 0 || first_child(m)) continue;
-    std::copy_n(mean_.begin() + Row(m - 1), d, mean_.begin() + Row(m));
-    std::copy_n(var_.begin() + Row(m - 1), d, var_.begin() + Row(m));
-    std::copy_n(observed_.begin() + Row(m - 1), d, observed_.begin() + Row(m));
+    CopyRow(mean_.data() + Row(m - 1), mean_.data() + Row(m));
+    CopyRow(var_.data() + Row(m - 1), var_.data() + Row(m));
+    CopyRow(observed_.data() + Row(m - 1), observed_.data() + Row(m));
   }
   update_pending_ = false;
 }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "core/door.h"
@@ -130,11 +131,24 @@ class DoorParticleFilter : public ParticleFilter {
                  int n_ends, const int* partial, int n_partial, const int* flush, int n_flush,
                  double* angle) const;
   void PrefilterCandidates(const Pose2& robot_T_laser);
+  // A pose every particle lies within r_m and dtheta_rad of.
+  struct CloudBound {
+    Pose2 centre;
+    double r_m = 0.0, dtheta_rad = 0.0;
+  };
+  CloudBound BoundCloud() const;
   // The opening angle of door k for a leaf with this map heading, wrapped to
   // within pi of the middle of its range.
   double OpeningOf(int k, double map_heading_rad) const;
   void SetSegmentGeometry();
-  size_t Row(int particle) const { return static_cast<size_t>(particle) * doors_.size(); }
+  // Rows are stride_ entries apart: the door count rounded up to whole
+  // pieces of four, which CopyRow copies without a library call.
+  size_t Row(int particle) const { return static_cast<size_t>(particle) * stride_; }
+  template <typename T>
+  void CopyRow(const T* from, T* to) const {
+    for (size_t k = 0; k < stride_; k += 4) std::memcpy(to + k, from + k, 4 * sizeof(T));
+  }
+  size_t stride_ = 0;
   void SetPrior(int particle);
   void BuildDoorGrid();
   void BuildSegmentHash();
@@ -143,9 +157,10 @@ class DoorParticleFilter : public ParticleFilter {
   // cos and sin are those the importance loop left at index trig.
   void UpdateDoors(int i, int trig);
   // The update's door look-up: the doors with candidate segments, the laser
-  // mount, and whether the particles' door filters still await the scan.
+  // mount (and its rotation's cos and sin), and whether the particles' door filters still await the scan.
   std::vector<int> looked_for_, first_children_;
   Pose2 mount_;
+  double mount_cos_ = 1.0, mount_sin_ = 0.0;
   bool update_pending_ = false;
 
   std::vector<Door> doors_;

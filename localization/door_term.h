@@ -94,9 +94,11 @@ struct DoorTermModel {
   [[gnu::always_inline]] float LogLikelihood(float dist, float dd2, float var, float* q) const {
     // z_hit exp(-q) / sqrt(1 + x): the exponential and the square root are
     // independent, which shortens the chain the loop waits on.
+    // One division: r = 1 / (1 + x) gives both q and the square root.
     const float x = dd2 * var * inv_sigma2;
-    *q = dist * dist * inv_sigma2 / (2.0f * (1.0f + x));
-    return FastLog(z_hit * FastExpNeg(*q) / std::sqrt(1.0f + x) + floor);
+    const float r = 1.0f / (1.0f + x);
+    *q = 0.5f * dist * dist * inv_sigma2 * r;
+    return FastLog(z_hit * FastExpNeg(*q) * std::sqrt(r) + floor);
   }
 };
 
