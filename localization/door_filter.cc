@@ -737,21 +737,40 @@ void DoorParticleFilter::PrefilterCandidates(const Pose2& robot_T_laser) {
         }
         // The part-seen leaf and the flush door take the segment either way
         // round; each needs a heading in the range, the part-seen leaf a
-        // length up to the leaf's and both ends within its reach of the
-        // hinge, the flush door a longer segment passing within
-        // flush_distance_m (and hinge_match_m beyond its ends) of the hinge.
-        const double a1 = OpeningOf(k, ref.theta + g.heading);
-        const double a2 = OpeningOf(k, ref.theta + g.heading + M_PI);
-        if (!(a1 >= lo && a1 <= hi) && !(a2 >= lo && a2 <= hi)) continue;
-        const double slack = r + std::max(sg.a.norm(), sg.b.norm()) * dtheta;
+        // length up to the leaf's, both ends within its reach of the hinge
+        // and its line within partial_line_distance_m of the hinge, the
+        // flush door a longer segment whose line passes within
+        // flush_distance_m of the hinge, the hinge within hinge_match_m of
+        // its ends and the leaf's free end on it. The line's offset from the
+        // hinge and the hinge's position along it (from end a) move by at
+        // most line_slack over the cloud: the direction turns by dtheta and
+        // end a moves by its slack (kEps: rounding).
+        const bool in_range1 = [&] {
+          const double a1 = OpeningOf(k, ref.theta + g.heading);
+          return a1 >= lo && a1 <= hi;
+        }();
+        const bool in_range2 = [&] {
+          const double a2 = OpeningOf(k, ref.theta + g.heading + M_PI);
+          return a2 >= lo && a2 <= hi;
+        }();
+        if (!in_range1 && !in_range2) continue;
+        constexpr double kEps = 1e-9;
+        const double slack = r + std::max(sg.a.norm(), sg.b.norm()) * dtheta + kEps;
         const Vec2 ma = to_map(sg.a), mb = to_map(sg.b);
+        const Vec2 u(c * g.u.x() - s * g.u.y(), s * g.u.x() + c * g.u.y());
+        const Vec2 w = d.hinge - ma;
+        const double slack_a = r + sg.a.norm() * dtheta + kEps;
+        const double line_slack = (dtheta + kEps) * (w.norm() + slack_a) + slack_a;
+        const double along = u.dot(w), off_line = std::abs(Cross(u, w));
         const double reach = d.length_m + options_.hinge_match_m;
-        if (g.length <= reach && std::max((ma - d.hinge).norm(), (mb - d.hinge).norm()) <= reach + slack) {
+        if (g.length <= reach && std::max((ma - d.hinge).norm(), (mb - d.hinge).norm()) <= reach + slack &&
+            off_line - line_slack < options_.partial_line_distance_m) {
           cand_partial_.push_back(static_cast<int>(si));
         }
-        if (g.length > d.length_m &&
-            PointSegmentDistance(d.hinge, {ma, mb}) <=
-                options_.flush_distance_m + options_.hinge_match_m + slack) {
+        const double m = options_.hinge_match_m;
+        auto on_segment = [&](double t) { return t + line_slack >= -m && t - line_slack <= g.length + m; };
+        if (g.length > d.length_m && off_line - line_slack < options_.flush_distance_m && on_segment(along) &&
+            ((in_range1 && on_segment(along + d.length_m)) || (in_range2 && on_segment(along - d.length_m)))) {
           cand_flush_.push_back(static_cast<int>(si));
         }
       }

@@ -91,6 +91,9 @@ class DoorParticleFilter : public ParticleFilter {
     var_[Row(particle) + door] = var_rad2;
   }
   const std::vector<ScanSegment>& segments() const { return segments_; }
+  // Whether the last door state update matched doors against candidates
+  // pre-selected for the whole cloud (tracking) rather than per particle.
+  bool preselected() const { return prefiltered_; }
 
   // The distance from `p` to door k's leaf face at angle `a`, and its
   // derivative with respect to a (for Eq. 6's first-order marginalisation).

@@ -407,6 +407,45 @@ TEST(DoorFilterTest, AResamplingUpdateGivesEachChildItsParentsUpdatedDoors) {
   EXPECT_GT(observed, 200);
 }
 
+TEST(DoorFilterTest, PreselectedCandidatesGiveTheSameDoorUpdatesAsThePerParticleSearch) {
+  // The door state update pre-selects, for a tracking cloud, the segments
+  // that can match each door for some particle; it must change nothing: the
+  // same filter searching each particle's segments (pre-selection off) ends
+  // every update with the same door filters.
+  const Corridor c("corridor-partial");
+  std::vector<LogRecord> records;
+  sim::RunOptions run;
+  run.max_time_s = 30.0;
+  sim::RunScenario(c.scenario, c.map.grid, 1, [&](const LogRecord& r) { records.push_back(r); }, run);
+  MclOptions mcl = SmallOptions(1000);
+  mcl.alpha = c.scenario.odometry_noise;
+  DoorFilterOptions off;
+  off.prefilter_max_spread_m = -1.0;
+  DoorParticleFilter a(c.map.grid, c.scenario.DoorGeometry(), mcl, {}, 30.0, 7);
+  DoorParticleFilter b(c.map.grid, c.scenario.DoorGeometry(), mcl, off, 30.0, 7);
+  const size_t first = records.size() / 2;
+  a.InitGaussian(records[first].truth->pose, 0.2, 0.05, 1000);
+  b.InitGaussian(records[first].truth->pose, 0.2, 0.05, 1000);
+  int preselected = 0, observed = 0;
+  for (size_t k = first; k < records.size(); k += 3) {
+    const LogRecord& r = records[k];
+    a.Update(r.odom, r.scan, r.robot_T_laser, r.t_s);
+    b.Update(r.odom, r.scan, r.robot_T_laser, r.t_s);
+    ASSERT_FALSE(b.preselected());
+    preselected += a.preselected();
+    ASSERT_EQ(a.size(), b.size());
+    for (int i = 0; i < a.size(); ++i) {
+      for (int d = 0; d < a.num_doors(); ++d) {
+        ASSERT_EQ(a.door_mean(i, d), b.door_mean(i, d)) << "record " << k << " particle " << i << " door " << d;
+        ASSERT_EQ(a.door_var(i, d), b.door_var(i, d)) << "record " << k << " particle " << i << " door " << d;
+      }
+    }
+    for (const DoorEstimate& e : a.door_estimates()) observed += e.observed_weight > 0.5;
+  }
+  EXPECT_GT(preselected, 20);
+  EXPECT_GT(observed, 40);
+}
+
 TEST(DoorFilterTest, UnobservedDoorsOnlyGrowInVariance) {
   const Corridor c("corridor-closed");
   DoorFilterOptions o;
