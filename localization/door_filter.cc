@@ -120,6 +120,7 @@ void DoorParticleFilter::SetPrior(int particle) {
 }
 
 void DoorParticleFilter::OnInit(int n) {
+  cloud_current_ = false;
   mean_.assign(static_cast<size_t>(n) * stride_, 0.0f);
   var_.assign(mean_.size(), 0.0f);
   observed_.assign(mean_.size(), 0);
@@ -128,6 +129,7 @@ void DoorParticleFilter::OnInit(int n) {
 }
 
 void DoorParticleFilter::OnPredict(double dt_s) {
+  cloud_current_ = false;  // the particles moved
   // Step 1 (Sec. IV-1): d_t = d_{t-1} + eps, eps ~ N(0, sigma_d^2 dt). The
   // variance never grows past the initial belief's.
   const double q = options_.sigma_d_rad * options_.sigma_d_rad * std::max(0.0, dt_s);
@@ -285,7 +287,9 @@ void DoorParticleFilter::OnBeamsSelected() {
   door_points_.clear();
   door_point_door_.clear();
   const int n = size();
-  const CloudBound cloud = BoundCloud();
+  cloud_ = BoundCloud();
+  cloud_current_ = true;
+  const CloudBound& cloud = cloud_;
   const double r = cloud.r_m, dtheta = cloud.dtheta_rad;
   const Pose2& centre = cloud.centre;
   constexpr double kMaxSearchedSlack = 1.0;  // m
@@ -334,8 +338,8 @@ void DoorParticleFilter::AccumulateLogLikelihood(int begin, int end, double* log
   // and the beams that may have a door term (listed without branching, so
   // this first pass runs as MCL's loop does). Their door triples are
   // gathered for a block of particles and evaluated together.
-  thread_local std::vector<double> end_static;
-  thread_local std::vector<int> door_beams, beam_cell;
+  thread_local std::vector<float> end_static;
+  thread_local std::vector<int> door_beams;
   thread_local DoorTriples triples;
   // Per particle of the block, where its triples start; the beams with more
   // than one triple (first triple, count).
@@ -344,7 +348,6 @@ void DoorParticleFilter::AccumulateLogLikelihood(int begin, int end, double* log
   thread_local std::vector<std::pair<size_t, size_t>> shared_beams;
   end_static.resize(nb);
   door_beams.resize(nb);
-  beam_cell.resize(nb);
   // What the loops read, in locals: nothing in them allocates or calls out,
   // so the compiler keeps these in registers rather than reloading them.
   const Vec2* const points = pts.data();
@@ -358,8 +361,7 @@ void DoorParticleFilter::AccumulateLogLikelihood(int begin, int end, double* log
   const float* const means = mean_.data();
   const float* const vars = var_.data();
   const int grid_w = door_grid_w_;
-  double* const beam_static = end_static.data();
-  int* const beam_cells = beam_cell.data();
+  float* const beam_static = end_static.data();
   int* const listed_beams = door_beams.data();
   for (int block = begin; block < end; block += kBlock) {
     const int block_end = std::min(end, block + kBlock);
@@ -395,8 +397,7 @@ void DoorParticleFilter::AccumulateLogLikelihood(int begin, int end, double* log
         const double best = inside ? f.LogLikelihoodAt(ix, iy) : f.log_p_outside();
         const int cell = (iy >> kDoorGridShift) * grid_w + (ix >> kDoorGridShift);
         sum += best;
-        beam_static[b] = best;
-        beam_cells[b] = cell;
+        beam_static[b] = static_cast<float>(best);
         // A door term is at most log(z_hit + z_rand / z_max), the static
         // term's maximum: an endpoint that already lies on a wall (within
         // ~3 cm) is not explained noticeably better by a leaf, and most cells
@@ -409,13 +410,19 @@ void DoorParticleFilter::AccumulateLogLikelihood(int begin, int end, double* log
         const int b = listed_beams[m];
         const double ex = px + c * points[b].x() - s * points[b].y();
         const double ey = py + s * points[b].x() + c * points[b].y();
-        const int cell = beam_cells[b];
-        // The door the plan found alone near this beam, else the cell's list.
-        const int only = point_door[b];
-        const int* first = only >= 0 ? point_door + b : cell_doors + cell_start[cell];
-        const int* last = only >= 0 ? first + 1 : cell_doors + cell_start[cell + 1];
+        // The door the plan found alone near this beam, else the list of
+        // the cell the endpoint lies in.
+        const int* first = point_door + b;
+        const int* last = first + 1;
+        if (*first < 0) {
+          int ix = 0, iy = 0;
+          f.Locate(ex, ey, &ix, &iy);  // inside: the beam is listed
+          const int cell = (iy >> kDoorGridShift) * grid_w + (ix >> kDoorGridShift);
+          first = cell_doors + cell_start[cell];
+          last = cell_doors + cell_start[cell + 1];
+        }
         if (last - first > 1) shared[n_shared++] = {n, static_cast<size_t>(last - first)};
-        const float static_term = static_cast<float>(beam_static[b]);
+        const float static_term = beam_static[b];
         for (const int* it = first; it != last; ++it, ++n) {
           const int k = *it;
           const Vec2& r = ref_dir[k];
@@ -692,7 +699,11 @@ void DoorParticleFilter::PrefilterCandidates(const Pose2& robot_T_laser) {
   // (global localization) uses the hash instead.
   prefiltered_ = false;
   if (size() == 0) return;
-  const CloudBound cloud = BoundCloud();
+  // The importance step's bound, unless the particles moved since (a scan
+  // while standing comes without one).
+  if (!cloud_current_) cloud_ = BoundCloud();
+  cloud_current_ = false;
+  const CloudBound& cloud = cloud_;
   const Pose2 ref = cloud.centre * robot_T_laser;
   const double c = std::cos(ref.theta), s = std::sin(ref.theta);
   const double dtheta = cloud.dtheta_rad;
@@ -914,16 +925,21 @@ void DoorParticleFilter::OnResample(const std::vector<int>& parents) {
   // each parent copies the parent's row and is updated; its siblings then
   // copy its row (low-variance resampling lists a parent's children
   // together).
+  cloud_current_ = false;
   const int n = static_cast<int>(parents.size());
   next_mean_.resize(static_cast<size_t>(n) * stride_);
   next_var_.resize(next_mean_.size());
   auto first_child = [&](int m) { return m == 0 || parents[m] != parents[m - 1]; };
+  first_children_.resize(n);
+  int n_first = 0;
   for (int m = 0; m < n; ++m) {
     const int i = parents[m];
     if (i < 0 || (update_pending_ && !first_child(m))) continue;
     CopyRow(mean_.data() + Row(i), next_mean_.data() + Row(m));
     CopyRow(var_.data() + Row(i), next_var_.data() + Row(m));
+    first_children_[n_first++] = m;
   }
+  first_children_.resize(n_first);
   std::swap(mean_, next_mean_);
   std::swap(var_, next_var_);
   for (int m = 0; m < n; ++m) {
@@ -931,10 +947,6 @@ void DoorParticleFilter::OnResample(const std::vector<int>& parents) {
   }
   if (!update_pending_) return;
   observed_.assign(static_cast<size_t>(n) * stride_, 0);
-  first_children_.clear();
-  for (int m = 0; m < n; ++m) {
-    if (parents[m] >= 0 && first_child(m)) first_children_.push_back(m);
-  }
   pool().ParallelFor(static_cast<int>(first_children_.size()), [&](int begin, int end) {
     for (int j = begin; j < end; ++j) UpdateDoors(first_children_[j], parents[first_children_[j]]);
   });

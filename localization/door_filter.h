@@ -140,6 +140,8 @@ class DoorParticleFilter : public ParticleFilter {
     double r_m = 0.0, dtheta_rad = 0.0;
   };
   CloudBound BoundCloud() const;
+  CloudBound cloud_;            // the last bound computed
+  bool cloud_current_ = false;  // computed for the particles as they are
   // The opening angle of door k for a leaf with this map heading, wrapped to
   // within pi of the middle of its range.
   double OpeningOf(int k, double map_heading_rad) const;
