@@ -774,7 +774,14 @@ void DoorParticleFilter::PrefilterCandidates(const Pose2& robot_T_laser) {
         const double line_slack = (dtheta + kEps) * (w.norm() + slack_a) + slack_a;
         const double along = u.dot(w), off_line = std::abs(Cross(u, w));
         const double reach = d.length_m + options_.hinge_match_m;
-        if (g.length <= reach && std::max((ma - d.hinge).norm(), (mb - d.hinge).norm()) <= reach + slack &&
+        // The part-seen leaf runs from the segment's end nearer the hinge:
+        // where that end is the same for every particle, only that way
+        // round counts.
+        const double ta = (ma - d.hinge).norm(), tb = (mb - d.hinge).norm();
+        const double slack_b = r + sg.b.norm() * dtheta + kEps;
+        const bool way_a = in_range1 && !(ta - slack_a >= tb + slack_b);
+        const bool way_b = in_range2 && !(ta + slack_a < tb - slack_b);
+        if (g.length <= reach && std::max(ta, tb) <= reach + slack && (way_a || way_b) &&
             off_line - line_slack < options_.partial_line_distance_m) {
           cand_partial_.push_back(static_cast<int>(si));
         }
@@ -887,22 +894,26 @@ void DoorParticleFilter::ComputeDoorEstimates() {
   const int n = size();
   if (n == 0) return;
   const std::vector<double>& w = weights();
-  const size_t nd = doors_.size();
   // One pass over the rows: per door the weighted sums of the means, of
   // var + mean^2 (law of total variance: E[var] + Var[mean] = E[var + m^2] -
   // E[m]^2) and of the observed flags.
-  std::vector<double> sum_m(nd, 0.0), sum_m2(nd, 0.0), sum_obs(nd, 0.0);
+  // (Over the whole padded row, whose padding is zero: whole vectors.)
+  std::vector<double> sums(3 * stride_, 0.0);
+  double* const sum_m = sums.data();
+  double* const sum_m2 = sum_m + stride_;
+  double* const sum_obs = sum_m2 + stride_;
   const bool have_observed = !observed_.empty();
   for (int i = 0; i < n; ++i) {
     const float* m = mean_.data() + Row(i);
     const float* v = var_.data() + Row(i);
-    for (size_t k = 0; k < nd; ++k) {
-      sum_m[k] += w[i] * m[k];
-      sum_m2[k] += w[i] * (v[k] + m[k] * m[k]);
+    const double wi = w[i];
+    for (size_t k = 0; k < stride_; ++k) {
+      sum_m[k] += wi * m[k];
+      sum_m2[k] += wi * (v[k] + m[k] * m[k]);
     }
     if (have_observed) {
       const uint8_t* o = observed_.data() + Row(i);
-      for (size_t k = 0; k < nd; ++k) sum_obs[k] += w[i] * o[k];
+      for (size_t k = 0; k < stride_; ++k) sum_obs[k] += wi * o[k];
     }
   }
   for (int k = 0; k < num_doors(); ++k) {
