@@ -231,6 +231,10 @@ __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4"))) vo
   const float* var = tr->var.data();
   const float* stat = tr->static_term.data();
   float* gain = tr->gain.data();
+  // Two vectors per iteration: the door term is a long dependency chain, and
+  // two of them side by side keep the units busier (measured: ~1.5 % of the
+  // update; four did worse).
+#pragma GCC unroll 2
   for (size_t j = 0; j < n; ++j) {
     float ux, uy;  // the leaf's direction at the particle's mean angle
     CosSin(delta[j], &ux, &uy);
