@@ -296,7 +296,7 @@ void DoorParticleFilter::OnBeamsSelected() {
   const CloudBound& cloud = cloud_;
   const double r = cloud.r_m, dtheta = cloud.dtheta_rad;
   const Pose2& centre = cloud.centre;
-  constexpr double kMaxSearchedSlack = 1.0;  // m
+  constexpr double kMaxSearchedSlack = 2.0;  // m
   for (const Vec2& q : pts) {
     const double slack = r + q.norm() * dtheta;
     // The doors listed in the disc's cells: none, exactly one (any listed
@@ -827,8 +827,7 @@ void DoorParticleFilter::OnWeighted(const LaserScan& scan, const Pose2& robot_T_
   mount_ = robot_T_laser;
   mount_cos_ = std::cos(robot_T_laser.theta);
   mount_sin_ = std::sin(robot_T_laser.theta);
-  observed_.assign(static_cast<size_t>(size()) * stride_, 0);
-  update_pending_ = true;
+  update_pending_ = true;  // observed_ is cleared where the update runs
 }
 
 void DoorParticleFilter::UpdateDoors(int i, int trig) {
@@ -871,6 +870,7 @@ void DoorParticleFilter::UpdateDoors(int i, int trig) {
 
 void DoorParticleFilter::OnUpdated() {
   if (update_pending_) {
+    observed_.assign(static_cast<size_t>(size()) * stride_, 0);
     pool().ParallelFor(size(), [&](int begin, int end) {
       for (int i = begin; i < end; ++i) UpdateDoors(i, i);
     });
