@@ -296,7 +296,7 @@ void DoorParticleFilter::OnBeamsSelected() {
   const CloudBound& cloud = cloud_;
   const double r = cloud.r_m, dtheta = cloud.dtheta_rad;
   const Pose2& centre = cloud.centre;
-  constexpr double kMaxSearchedSlack = 2.0;  // m
+  constexpr double kMaxSearchedSlack = 1.0;  // m
   for (const Vec2& q : pts) {
     const double slack = r + q.norm() * dtheta;
     // The doors listed in the disc's cells: none, exactly one (any listed
