@@ -483,7 +483,8 @@ size_t SharedScans(const Mode& a, const Mode& b) {
 
 }  // namespace
 
-std::vector<Door> DoorMapper::ExtractDoors() const {
+std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>>* swept) const {
+  if (swept) swept->clear();
   // Leaf observations: the dynamic candidates that do not lie on walls,
   // then (when enabled) the scans' leaf-length polygon edges.
   std::vector<LeafCandidate> obs;
@@ -652,13 +653,19 @@ std::vector<Door> DoorMapper::ExtractDoors() const {
       std::sort(m.scans.begin(), m.scans.end());
       m.scans.erase(std::unique(m.scans.begin(), m.scans.end()), m.scans.end());
     }
+    // The modes dropped next for too few observations may still be the leaf
+    // (a door that stood at one angle until it swung, seen as a leaf line
+    // once): they widen the swept range the leaf is cut out over.
+    std::vector<Mode> rare;
     modes.erase(std::remove_if(modes.begin(), modes.end(),
                                [&](const Mode& m) {
                                  if (m.dynamic > 0) return false;
                                  const bool walls_only = std::all_of(m.members.begin(), m.members.end(),
                                                                      [](const AtHinge* a) { return a->far_m < 0; });
-                                 return static_cast<int>(m.scans.size()) <
-                                        (walls_only ? options_.min_wall_edge_scans : options_.min_mode_observations);
+                                 const bool drop = static_cast<int>(m.scans.size()) <
+                                                   (walls_only ? options_.min_wall_edge_scans : options_.min_mode_observations);
+                                 if (drop && !walls_only) rare.push_back(m);
+                                 return drop;
                                }),
                 modes.end());
     if (modes.empty()) continue;
@@ -689,6 +696,17 @@ std::vector<Door> DoorMapper::ExtractDoors() const {
     }
     const double span = hi - lo;
     if (span < options_.min_angle_diff_rad) continue;
+    // Rare leaf angles never seen together with the door's (placed on its
+    // opening side below).
+    std::vector<double> rare_headings;
+    for (const Mode& m : rare) {
+      bool exclusive = true;
+      for (const Mode* t : taken_modes) {
+        const double rarer = static_cast<double>(std::min(m.scans.size(), t->scans.size()));
+        exclusive = exclusive && SharedScans(m, *t) <= options_.max_shared_scans * rarer;
+      }
+      if (exclusive) rare_headings.push_back(m.heading);
+    }
     // The hinge: the point nearest to every taken observation's line (each
     // angle weighs the same), in least squares.
     Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
@@ -779,6 +797,21 @@ std::vector<Door> DoorMapper::ExtractDoors() const {
     }
     d.length_m = length > 0 ? std::clamp(length, options_.leaf_min_m, options_.leaf_max_m) : longest;
     doors.push_back(d);
+    if (swept) {
+      // A rare angle widens the range only on the door's opening side of
+      // its closed heading and within the rotation bound (a line along the
+      // wall beyond the closed leaf is not the leaf).
+      double a_min = d.opening_min_rad, a_max = d.opening_max_rad;
+      const bool opens_positive = d.opening_max_rad > 0.0;
+      for (const double h : rare_headings) {
+        const double a = AngleDiff(h, d.closed_heading_rad);
+        if (opens_positive ? a < 0.0 : a > 0.0) continue;
+        if (std::max(a_max, a) - std::min(a_min, a) > options_.max_rotation_rad) continue;
+        a_min = std::min(a_min, a);
+        a_max = std::max(a_max, a);
+      }
+      swept->emplace_back(a_min, a_max);
+    }
     for (const Mode* m : taken_modes) {
       for (const AtHinge* a : m->members) {
         if (a->observation >= 0) explained[a->observation] = true;
@@ -786,16 +819,28 @@ std::vector<Door> DoorMapper::ExtractDoors() const {
     }
   }
   // Ids in order along x, then y.
-  std::sort(doors.begin(), doors.end(), [](const Door& a, const Door& b) {
-    return a.hinge.x() != b.hinge.x() ? a.hinge.x() < b.hinge.x() : a.hinge.y() < b.hinge.y();
+  std::vector<size_t> order(doors.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](size_t i, size_t j) {
+    const Vec2& a = doors[i].hinge;
+    const Vec2& b = doors[j].hinge;
+    return a.x() != b.x() ? a.x() < b.x() : a.y() < b.y();
   });
-  for (size_t i = 0; i < doors.size(); ++i) doors[i].id = "d" + std::to_string(i + 1);
-  return doors;
+  std::vector<Door> sorted;
+  std::vector<std::pair<double, double>> sorted_swept;
+  for (const size_t i : order) {
+    sorted.push_back(doors[i]);
+    if (swept) sorted_swept.push_back((*swept)[i]);
+  }
+  if (swept) *swept = std::move(sorted_swept);
+  for (size_t i = 0; i < sorted.size(); ++i) sorted[i].id = "d" + std::to_string(i + 1);
+  return sorted;
 }
 
 DoorMap DoorMapper::Finish() const {
   DoorMap dm;
-  dm.doors = ExtractDoors();
+  std::vector<std::pair<double, double>> swept;
+  dm.doors = ExtractDoors(&swept);
   dm.grid = grid_;
   // Behind a surface: cells no beam ever crossed that hold a few stray hits
   // beside a neighbour with many (the tail of the registration error pushes
@@ -814,10 +859,12 @@ DoorMap DoorMapper::Finish() const {
     }
   }
   // Cut the leaves out: cells in each door's swept sector (the leaf at any
-  // angle of its range, a board's width around it) become free, except
-  // within a cell and a half of the hinge.
+  // angle it was seen at, ExtractDoors' swept range, a board's width around
+  // it) become free, except within a cell and a half of the hinge.
   const double res = grid_.resolution();
-  for (const Door& d : dm.doors) {
+  for (size_t k = 0; k < dm.doors.size(); ++k) {
+    const Door& d = dm.doors[k];
+    const auto [swept_min, swept_max] = swept[k];
     const double reach = d.length_m + 2 * res;
     const CellIndex lo = grid_.WorldToCell(d.hinge - Vec2(reach, reach));
     const CellIndex hi = grid_.WorldToCell(d.hinge + Vec2(reach, reach));
@@ -829,10 +876,9 @@ DoorMap DoorMapper::Finish() const {
         const Vec2 v = p - d.hinge;
         if (v.norm() < 1.5 * res) continue;  // the hinge stays
         const double rel = AngleDiff(std::atan2(v.y(), v.x()), d.closed_heading_rad);
-        const bool in_sector = rel >= d.opening_min_rad - 0.05 && rel <= d.opening_max_rad + 0.05 &&
-                               v.norm() <= d.length_m + res;
-        const bool near_leaf = std::min(PointSegmentDistance(p, d.Leaf(d.opening_min_rad)),
-                                        PointSegmentDistance(p, d.Leaf(d.opening_max_rad))) < res;
+        const bool in_sector = rel >= swept_min - 0.05 && rel <= swept_max + 0.05 && v.norm() <= d.length_m + res;
+        const bool near_leaf = std::min(PointSegmentDistance(p, d.Leaf(swept_min)),
+                                        PointSegmentDistance(p, d.Leaf(swept_max))) < res;
         if (in_sector || near_leaf) dm.grid.SetState(c, CellState::kFree);
       }
     }

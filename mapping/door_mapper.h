@@ -205,8 +205,12 @@ class DoorMapper {
   // polygon edges are kept, the pose noise repeats.
   void StartSecondPass();
 
-  // Doors found so far (extraction runs on the candidates collected).
-  std::vector<Door> ExtractDoors() const;
+  // Doors found so far (extraction runs on the candidates collected). With
+  // swept: per door, the opening angles (as the door's own) over which its
+  // leaf was seen at all: its range widened by angles seen too rarely to
+  // count as one of its angles but never together with them (the leaf's
+  // cells there are cleared too).
+  std::vector<Door> ExtractDoors(std::vector<std::pair<double, double>>* swept = nullptr) const;
 
   // The static grid with the doors' leaves removed (hinges kept) and the doors.
   DoorMap Finish() const;

@@ -42,11 +42,12 @@ set_tests_properties(web_viewer PROPERTIES TIMEOUT 300
   ENVIRONMENT "DOORNAV_BINARY=$<TARGET_FILE:doornav>;DOORNAV_SCREENSHOT_DIR=${CMAKE_BINARY_DIR}/screenshots")
 doornav_test(mapping_test SOURCES mapping/door_mapper_test.cc LIBS doornav_mapping doornav_sim)
 # Door detection on 12 random worlds the mapper was not tuned on (every
-# detectable door, no false door, hinge and length within 5 cm; spurious
-# cells bounded at 3 %, see the README for the 1 % target).
+# detectable door, no false door, hinge and length within 5 cm, spurious
+# occupied cells at most 1 %; random-12 needs its door's first angle, seen
+# as a leaf once, in the swept range that is cut out).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME mapping_random_worlds COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/mapping_worlds.py
-  --doornav $<TARGET_FILE:doornav> --seeds 1-12 --max-spurious 0.03 --check)
+  --doornav $<TARGET_FILE:doornav> --seeds 1-12 --max-spurious 0.01 --check)
 set_tests_properties(mapping_random_worlds PROPERTIES TIMEOUT 600)
 
 # The server's contracts checked by the real tools (promtool, swagger-cli).
