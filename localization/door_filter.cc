@@ -120,7 +120,6 @@ void DoorParticleFilter::SetPrior(int particle) {
 }
 
 void DoorParticleFilter::OnInit(int n) {
-  cloud_current_ = false;
   mean_.assign(static_cast<size_t>(n) * stride_, 0.0f);
   var_.assign(mean_.size(), 0.0f);
   observed_.assign(mean_.size(), 0);
@@ -129,7 +128,6 @@ void DoorParticleFilter::OnInit(int n) {
 }
 
 void DoorParticleFilter::OnPredict(double dt_s) {
-  cloud_current_ = false;  // the particles moved
   // Step 1 (Sec. IV-1): d_t = d_{t-1} + eps, eps ~ N(0, sigma_d^2 dt). The
   // variance never grows past the initial belief's.
   const double q = options_.sigma_d_rad * options_.sigma_d_rad * std::max(0.0, dt_s);
@@ -291,8 +289,7 @@ void DoorParticleFilter::OnBeamsSelected() {
   door_points_.clear();
   door_point_door_.clear();
   const int n = size();
-  cloud_ = BoundCloud();
-  cloud_current_ = true;
+  cloud_ = BoundCloud();  // also the candidate pre-selection's (OnWeighted)
   const CloudBound& cloud = cloud_;
   const double r = cloud.r_m, dtheta = cloud.dtheta_rad;
   const Pose2& centre = cloud.centre;
@@ -703,11 +700,7 @@ void DoorParticleFilter::PrefilterCandidates(const Pose2& robot_T_laser) {
   // (global localization) uses the hash instead.
   prefiltered_ = false;
   if (size() == 0) return;
-  // The importance step's bound, unless the particles moved since (a scan
-  // while standing comes without one).
-  if (!cloud_current_) cloud_ = BoundCloud();
-  cloud_current_ = false;
-  const CloudBound& cloud = cloud_;
+  const CloudBound& cloud = cloud_;  // this update's (OnBeamsSelected, OnStationaryScan)
   const Pose2 ref = cloud.centre * robot_T_laser;
   const double c = std::cos(ref.theta), s = std::sin(ref.theta);
   const double dtheta = cloud.dtheta_rad;
@@ -770,11 +763,12 @@ void DoorParticleFilter::PrefilterCandidates(const Pose2& robot_T_laser) {
         }();
         if (!in_range1 && !in_range2) continue;
         constexpr double kEps = 1e-9;
-        const double slack = r + std::max(sg.a.norm(), sg.b.norm()) * dtheta + kEps;
+        auto slack_of = [&](const Vec2& p) { return r + p.norm() * dtheta + kEps; };
+        const double slack_a = slack_of(sg.a), slack_b = slack_of(sg.b);
+        const double slack = std::max(slack_a, slack_b);
         const Vec2 ma = to_map(sg.a), mb = to_map(sg.b);
         const Vec2 u(c * g.u.x() - s * g.u.y(), s * g.u.x() + c * g.u.y());
         const Vec2 w = d.hinge - ma;
-        const double slack_a = r + sg.a.norm() * dtheta + kEps;
         const double line_slack = (dtheta + kEps) * (w.norm() + slack_a) + slack_a;
         const double along = u.dot(w), off_line = std::abs(Cross(u, w));
         const double reach = d.length_m + options_.hinge_match_m;
@@ -782,7 +776,6 @@ void DoorParticleFilter::PrefilterCandidates(const Pose2& robot_T_laser) {
         // where that end is the same for every particle, only that way
         // round counts.
         const double ta = (ma - d.hinge).norm(), tb = (mb - d.hinge).norm();
-        const double slack_b = r + sg.b.norm() * dtheta + kEps;
         const bool way_a = in_range1 && !(ta - slack_a >= tb + slack_b);
         const bool way_b = in_range2 && !(ta + slack_a < tb - slack_b);
         if (g.length <= reach && std::max(ta, tb) <= reach + slack && (way_a || way_b) &&
@@ -883,6 +876,7 @@ void DoorParticleFilter::OnStationaryScan(const LaserScan& scan, const Pose2& ro
                                           double dt_s) {
   OnPredict(dt_s);
   ComputeHeadingTrig();
+  cloud_ = BoundCloud();  // no importance step, hence no beam plan, computed it
   OnWeighted(scan, robot_T_laser);
   OnUpdated();
 }
@@ -940,7 +934,6 @@ void DoorParticleFilter::OnResample(const std::vector<int>& parents) {
   // each parent copies the parent's row and is updated; its siblings then
   // copy its row (low-variance resampling lists a parent's children
   // together).
-  cloud_current_ = false;
   const int n = static_cast<int>(parents.size());
   next_mean_.resize(static_cast<size_t>(n) * stride_);
   next_var_.resize(next_mean_.size());

@@ -140,8 +140,7 @@ class DoorParticleFilter : public ParticleFilter {
     double r_m = 0.0, dtheta_rad = 0.0;
   };
   CloudBound BoundCloud() const;
-  CloudBound cloud_;            // the last bound computed
-  bool cloud_current_ = false;  // computed for the particles as they are
+  CloudBound cloud_;  // this update's, for the beam plan and the pre-selection
   // The opening angle of door k for a leaf with this map heading, wrapped to
   // within pi of the middle of its range.
   double OpeningOf(int k, double map_heading_rad) const;
@@ -162,7 +161,8 @@ class DoorParticleFilter : public ParticleFilter {
   // cos and sin are those the importance loop left at index trig.
   void UpdateDoors(int i, int trig);
   // The update's door look-up: the doors with candidate segments, the laser
-  // mount (and its rotation's cos and sin), and whether the particles' door filters still await the scan.
+  // mount (and its rotation's cos and sin), and whether the particles' door
+  // filters still await the scan.
   std::vector<int> looked_for_, first_children_;
   Pose2 mount_;
   double mount_cos_ = 1.0, mount_sin_ = 0.0;

@@ -681,15 +681,17 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
     if (modes.front().dynamic < options_.min_dynamic_observations) continue;
     const double ref = modes.front().heading;
     std::vector<const Mode*> taken_modes;
+    // Never seen together with an angle taken so far.
+    auto exclusive = [&](const Mode& m) {
+      return std::all_of(taken_modes.begin(), taken_modes.end(), [&](const Mode* t) {
+        const double rarer = static_cast<double>(std::min(m.scans.size(), t->scans.size()));
+        return SharedScans(m, *t) <= options_.max_shared_scans * rarer;
+      });
+    };
     double lo = 0.0, hi = 0.0;  // relative to ref
     for (const Mode& m : modes) {
-      bool exclusive = true;
-      for (const Mode* t : taken_modes) {
-        const double rarer = static_cast<double>(std::min(m.scans.size(), t->scans.size()));
-        exclusive = exclusive && SharedScans(m, *t) <= options_.max_shared_scans * rarer;
-      }
       const double rel = AngleDiff(m.heading, ref);
-      if (!exclusive || std::max(hi, rel) - std::min(lo, rel) > options_.max_rotation_rad) continue;
+      if (!exclusive(m) || std::max(hi, rel) - std::min(lo, rel) > options_.max_rotation_rad) continue;
       lo = std::min(lo, rel);
       hi = std::max(hi, rel);
       taken_modes.push_back(&m);
@@ -700,12 +702,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
     // opening side below).
     std::vector<double> rare_headings;
     for (const Mode& m : rare) {
-      bool exclusive = true;
-      for (const Mode* t : taken_modes) {
-        const double rarer = static_cast<double>(std::min(m.scans.size(), t->scans.size()));
-        exclusive = exclusive && SharedScans(m, *t) <= options_.max_shared_scans * rarer;
-      }
-      if (exclusive) rare_headings.push_back(m.heading);
+      if (exclusive(m)) rare_headings.push_back(m.heading);
     }
     // The hinge: the point nearest to every taken observation's line (each
     // angle weighs the same), in least squares.
