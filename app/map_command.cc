@@ -30,6 +30,7 @@ struct MapArgs {
   std::string truth;
   std::string json;
   double noise_xy = 0.0, noise_theta = 0.0;
+  uint64_t noise_seed = mapping::MapperOptions{}.seed;
   double max_range = 50.0;
   double mark_range = mapping::MapperOptions{}.max_mark_range_m;
   bool single_pass = false;
@@ -85,6 +86,7 @@ int RunMap(const MapArgs& args) {
   mapping::MapperOptions o;
   o.pose_noise_xy_m = args.noise_xy;
   o.pose_noise_theta_rad = args.noise_theta;
+  o.seed = args.noise_seed;
   o.max_mark_range_m = args.mark_range;
   o.two_pass = !args.single_pass;
   // Grid cells aligned with the truth map when there is one.
@@ -128,7 +130,20 @@ int RunMap(const MapArgs& args) {
                            {"dynamic_points", mapper.stats().dynamic_points},
                            {"freed_points", mapper.stats().freed_points},
                            {"pose_noise", {args.noise_xy, args.noise_theta}},
+                           {"noise_seed", args.noise_seed},
                            {"passes", o.two_pass ? 2 : 1}};
+  const mapping::MapperStats& st = mapper.stats();
+  if (st.registered_scans > 0) {
+    // How far the added noise put the poses, and how far registration left
+    // them (RMS over the registering pass; map x, y in m, heading in rad).
+    auto rms = [&](const Eigen::Vector3d& sum) {
+      const Eigen::Vector3d v = (sum / st.registered_scans).cwiseSqrt();
+      return nlohmann::json{v.x(), v.y(), v.z()};
+    };
+    report["registration"] = {{"scans", st.registered_scans},
+                              {"noise_rms", rms(st.noise_sq_sum)},
+                              {"registered_rms", rms(st.registered_sq_sum)}};
+  }
   if (scenario) {
     report["evaluation"] = EvaluationJson(mapping::Evaluate(
         dm, *scenario, LoadRosMap(scenario->map_file).grid, log, o.min_angle_diff_rad));
@@ -167,6 +182,7 @@ void AddMapCommand(CLI::App* app, Runner* run) {
       ->check(CLI::Range(0.0, 1.0));
   sub->add_option("--pose-noise-theta", args->noise_theta, "Gaussian pose noise added, theta (rad)")
       ->check(CLI::Range(0.0, 1.0));
+  sub->add_option("--noise-seed", args->noise_seed, "Seed of the pose noise's draws (default 1)");
   sub->add_option("--max-range", args->max_range, "CARMEN readings at or beyond this are max range (m)");
   sub->add_option("--mark-range", args->mark_range,
                   "Returns from farther than this clear but do not mark (m; default 5: 0.5 deg of heading error "

@@ -8,8 +8,9 @@ simulate` drives it there and back, `doornav map --truth` maps it. Prints one
 row per world and per setting, and the worst door errors.
 
   bench/mapping_worlds.py --doornav build/app/doornav --seeds 1-20 [--noise]
-                          [--check] [--json R] [--work DIR]
+                          [--noise-seed N] [--check] [--json R] [--work DIR]
 
+--noise-seed picks the pose noise's draws (doornav map --noise-seed; default 1).
 --check exits 1 unless, in every world, every detectable door is matched, no
 door is false, every hinge and length error is <= 0.05 m, and (without pose
 noise) the spurious occupied fraction is <= --max-spurious (default 0.01).
@@ -51,6 +52,7 @@ def main():
     p.add_argument("--doornav", default=os.path.join(ROOT, "build", "app", "doornav"))
     p.add_argument("--seeds", type=seeds, default=seeds("1-10"), help="e.g. 1-20 or 3,7,9")
     p.add_argument("--noise", action="store_true", help="also map with 2 cm / 0.5 deg pose noise")
+    p.add_argument("--noise-seed", type=int, default=1, help="seed of the pose noise (doornav map --noise-seed)")
     p.add_argument("--check", action="store_true", help="exit 1 when a target is missed")
     p.add_argument("--max-spurious", type=float, default=0.01)
     p.add_argument("--json", help="write every row here")
@@ -59,7 +61,8 @@ def main():
     work = args.work or tempfile.mkdtemp(prefix="doornav-worlds-")
     os.makedirs(work, exist_ok=True)
     rows, failures = [], []
-    settings = [("none", [])] + ([("2 cm, 0.5 deg", NOISE)] if args.noise else [])
+    noise = NOISE + ["--noise-seed", str(args.noise_seed)]
+    settings = [("none", [])] + ([("2 cm, 0.5 deg", noise)] if args.noise else [])
     print("| world | pose noise | detectable | matched | false | worst hinge | worst length | closed heading > 0.1 rad | spurious |")
     print("|---|---|---|---|---|---|---|---|---|")
     for seed in args.seeds:

@@ -94,7 +94,19 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
   const int scan_index = stats_.scans++;
   // Registration (second pass): the pose refined against where the first
   // pass's returns piled up.
-  if (second_pass_ && !reference_hits_.empty()) map_T_laser = Register(map_T_laser, scan);
+  if (second_pass_ && !reference_hits_.empty()) {
+    const Pose2 noisy = map_T_laser;
+    map_T_laser = Register(map_T_laser, scan);
+    if (options_.pose_noise_xy_m > 0 || options_.pose_noise_theta_rad > 0) {
+      auto sq = [&](const Pose2& p) {
+        return Eigen::Vector3d(std::pow(p.x - map_T_laser_in.x, 2), std::pow(p.y - map_T_laser_in.y, 2),
+                               std::pow(AngleDiff(p.theta, map_T_laser_in.theta), 2));
+      };
+      ++stats_.registered_scans;
+      stats_.noise_sq_sum += sq(noisy);
+      stats_.registered_sq_sum += sq(map_T_laser);
+    }
+  }
   const Vec2 origin = map_T_laser.translation();
   std::vector<Vec2> dynamic, returns;
   std::vector<int> went_low;
@@ -236,6 +248,16 @@ Pose2 DoorMapper::Register(const Pose2& guess, const LaserScan& scan) const {
     }
     return sum;
   };
+  // A Gaussian prior on the position, centred on the given pose (sigma: half
+  // the search window): along a corridor the walls leave the position
+  // nearly unconstrained, and the search's best position there is a noise
+  // peak of the reference, farther off than the given pose was. The
+  // heading is constrained by every wall and has no prior.
+  const double prior = 0.5 * options_.match_prior_weight * static_cast<double>(pts.size()) /
+                       std::pow(0.5 * options_.match_window_m, 2);
+  auto posterior = [&](const Pose2& p) {
+    return score(p) - prior * (std::pow(p.x - guess.x, 2) + std::pow(p.y - guess.y, 2));
+  };
   const double base = score(guess);
   double best = base;
   Pose2 best_pose = guess;
@@ -245,7 +267,7 @@ Pose2 DoorMapper::Register(const Pose2& guess, const LaserScan& scan) const {
         for (int iy = -nxy; iy <= nxy; ++iy) {
           const Pose2 p(centre.x + ix * step_m, centre.y + iy * step_m,
                         NormalizeAngle(centre.theta + it * step_rad));
-          const double v = score(p);
+          const double v = posterior(p);
           if (v > best) {
             best = v;
             best_pose = p;

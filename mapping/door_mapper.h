@@ -1,6 +1,7 @@
 #ifndef DOORNAV_MAPPING_DOOR_MAPPER_H_
 #define DOORNAV_MAPPING_DOOR_MAPPER_H_
 
+#include <Eigen/Core>
 #include <functional>
 #include <random>
 #include <string>
@@ -147,6 +148,11 @@ struct MapperOptions {
   // times at half the steps (1 cm, 0.0011 rad after two). The refined pose
   // must beat the given one by match_min_gain per beam used: with exact
   // poses (no noise) nothing moves, so the noise-free maps are as before.
+  // The position has a Gaussian prior at the given one (sigma: half the
+  // window) weighing match_prior_weight per beam at one sigma: without it a
+  // corridor's walls leave the position along the corridor free, and the
+  // search moved it by noise peaks of the reference (2 cm of noise became
+  // 2.8 cm along the corridor in random-36, thickening the walls across it).
   // 0 windows turn registration off.
   double match_window_m = 0.04;
   double match_step_m = 0.02;
@@ -154,6 +160,7 @@ struct MapperOptions {
   double match_step_rad = 0.0044;
   int match_beams = 60;
   double match_min_gain = 0.1;
+  double match_prior_weight = 0.05;
   double match_resolution_m = 0.02;
   double match_blur_m = 0.02;
   int match_refinements = 2;
@@ -175,6 +182,12 @@ struct MapperStats {
   long dynamic_points = 0;       // in transient cells
   long freed_points = 0;         // seen-occupied cells that became free
   int leaf_candidates = 0;
+  // With pose noise added (MapperOptions::pose_noise_*), in the registering
+  // pass: sums over its scans of the squared error, map-frame x, y and
+  // heading, of the noisy poses and of the registered ones, against the
+  // poses the noise was added to.
+  int registered_scans = 0;
+  Eigen::Vector3d noise_sq_sum = Eigen::Vector3d::Zero(), registered_sq_sum = Eigen::Vector3d::Zero();
 };
 
 // Where a log record's scan was taken: the truth's pose when the record has

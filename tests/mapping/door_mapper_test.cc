@@ -210,6 +210,26 @@ TEST(DoorMapperTest, RegistrationThinsTheWallsThatPoseNoiseThickens) {
   EXPECT_EQ(with.eval.missed, 0);
 }
 
+TEST(DoorMapperTest, TheRegistrationsPositionPriorKeepsWallsAcrossTheCorridorThin) {
+  // Along a corridor its walls leave the position free, and the search's
+  // best position there was a noise peak of the reference: 2 cm of pose
+  // noise became more along the corridor, and the walls across it (room
+  // walls, the corridor's ends) thickened. The prior keeps the position
+  // where the scan does not say otherwise.
+  MapperOptions noisy;
+  noisy.pose_noise_xy_m = 0.02;
+  noisy.pose_noise_theta_rad = 0.0087;
+  MapperOptions flat = noisy;
+  flat.match_prior_weight = 0.0;
+  // office-mapping: 0.18 % of the occupied cells spurious with it, 0.63 %
+  // without.
+  const MappedWorld with = MapWorld("maps/office-mapping.scenario.json", noisy);
+  const MappedWorld without = MapWorld("maps/office-mapping.scenario.json", flat);
+  EXPECT_LT(with.eval.spurious_occupied_fraction, 0.5 * without.eval.spurious_occupied_fraction);
+  EXPECT_EQ(with.eval.missed, 0);
+  EXPECT_EQ(with.eval.false_doors, 0);
+}
+
 TEST(DoorMapperTest, HingeCellsAreNotSpuriousButCellsBesideThemAre) {
   // The truth's doorway is free; the leaf covers its hinge at every angle,
   // so an occupied hinge cell is static. A cell 0.15 m off the hinge, off
@@ -237,9 +257,14 @@ TEST(DoorMapperTest, ANearlyClosedLeafIsFoundFromItsDynamicFarHalfExtendedToTheH
   // is dynamic (the hinge half lies in cells beside the wall, never
   // transient), 0.42-0.48 m, under the 0.5 m a leaf needs. Extended over the
   // scan's other returns on its line it is a leaf, and the door is found.
+  // Without the extension the angle rests on the scans' polygon edges, which
+  // registration error along the corridor moves: with the registration's
+  // position prior off (as before it had one) o6 is then found only from a
+  // view in mid-swing, if at all.
   MapperOptions noisy;
   noisy.pose_noise_xy_m = 0.02;
   noisy.pose_noise_theta_rad = 0.0087;
+  noisy.match_prior_weight = 0.0;
   MapperOptions unextended = noisy;
   unextended.extend_line_distance_m = 0.0;
   for (const auto& [o, expect_found] : {std::pair{noisy, true}, std::pair{unextended, false}}) {
@@ -383,6 +408,24 @@ TEST(DoorMapperTest, MapCommandWritesLoadableFilesAndAReport) {
     EXPECT_TRUE(report.contains(key)) << key;
   }
   EXPECT_EQ(report["true_doors"], 10);
+  EXPECT_FALSE(report.contains("registration"));  // no noise added: nothing to compare with
+  // With pose noise the report says how far it put the poses and how far
+  // registration left them; another --noise-seed draws other noise.
+  const std::string noisy = "map " + log + " --pose-noise 0.02 --pose-noise-theta 0.0087 --out " + dir + "/n";
+  ASSERT_EQ(RunDoornav(noisy + " --json " + dir + "/n1.json").code, 0);
+  ASSERT_EQ(RunDoornav(noisy + " --noise-seed 7 --json " + dir + "/n7.json").code, 0);
+  const auto n1 = nlohmann::json::parse(ReadFile(dir + "/n1.json"));
+  const auto n7 = nlohmann::json::parse(ReadFile(dir + "/n7.json"));
+  ASSERT_TRUE(n1.contains("registration"));
+  const auto& reg = n1["registration"];
+  EXPECT_EQ(reg["scans"], report["scans"]);
+  EXPECT_NEAR(reg["noise_rms"][0].get<double>(), 0.02, 0.003);
+  EXPECT_NEAR(reg["noise_rms"][2].get<double>(), 0.0087, 0.001);
+  // Across the corridor (y) and in heading registration removes most of it.
+  EXPECT_LT(reg["registered_rms"][1].get<double>(), 0.5 * reg["noise_rms"][1].get<double>());
+  EXPECT_LT(reg["registered_rms"][2].get<double>(), 0.5 * reg["noise_rms"][2].get<double>());
+  EXPECT_EQ(n7["noise_seed"], 7);
+  EXPECT_NE(n7["registration"]["noise_rms"][0], reg["noise_rms"][0]);
   EXPECT_EQ(RunDoornav("map /nonexistent.jsonl --out " + dir + "/x").code, 2);
 }
 
