@@ -879,11 +879,18 @@ DoorMap DoorMapper::Finish() const {
   }
   // Cut the leaves out: cells in each door's swept sector (the leaf at any
   // angle it was seen at, ExtractDoors' swept range, a board's width around
-  // it) become free, except within a cell and a half of the hinge.
+  // it) become free, except within a cell and a half of the hinge. The
+  // extreme farther from closed gets the wider margins (MapperOptions::
+  // open_cut_*); the nearer one may lie in the wall's line.
   const double res = grid_.resolution();
   for (size_t k = 0; k < dm.doors.size(); ++k) {
     const Door& d = dm.doors[k];
     const auto [swept_min, swept_max] = swept[k];
+    const bool min_open = std::abs(swept_min) > std::abs(swept_max);
+    const double margin_min = min_open ? options_.open_cut_margin_rad : options_.cut_margin_rad;
+    const double margin_max = min_open ? options_.cut_margin_rad : options_.open_cut_margin_rad;
+    const double distance_min = min_open ? options_.open_cut_distance_m : options_.cut_distance_m;
+    const double distance_max = min_open ? options_.cut_distance_m : options_.open_cut_distance_m;
     const double reach = d.length_m + 2 * res;
     const CellIndex lo = grid_.WorldToCell(d.hinge - Vec2(reach, reach));
     const CellIndex hi = grid_.WorldToCell(d.hinge + Vec2(reach, reach));
@@ -895,9 +902,10 @@ DoorMap DoorMapper::Finish() const {
         const Vec2 v = p - d.hinge;
         if (v.norm() < 1.5 * res) continue;  // the hinge stays
         const double rel = AngleDiff(std::atan2(v.y(), v.x()), d.closed_heading_rad);
-        const bool in_sector = rel >= swept_min - 0.05 && rel <= swept_max + 0.05 && v.norm() <= d.length_m + res;
-        const bool near_leaf = std::min(PointSegmentDistance(p, d.Leaf(swept_min)),
-                                        PointSegmentDistance(p, d.Leaf(swept_max))) < res;
+        const bool in_sector = rel >= swept_min - margin_min && rel <= swept_max + margin_max &&
+                               v.norm() <= d.length_m + res;
+        const bool near_leaf = PointSegmentDistance(p, d.Leaf(swept_min)) < distance_min ||
+                               PointSegmentDistance(p, d.Leaf(swept_max)) < distance_max;
         if (in_sector || near_leaf) dm.grid.SetState(c, CellState::kFree);
       }
     }

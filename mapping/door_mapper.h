@@ -125,6 +125,20 @@ struct MapperOptions {
   // A door's length is read from the angles seen at least this often (a
   // piece of wall seen a few times past the hinge must not lengthen it).
   int min_length_observations = 5;
+  // Leaves are cut out of the finished grid over their swept sector widened
+  // by cut_margin_rad (out to the leaf's length plus a cell) and within
+  // cut_distance_m of the leaf at either extreme. At the extreme farther
+  // from closed, whose angle registration error blurs (pose noise thickens
+  // a leaf that stood at one angle for long, and its line comes out a few
+  // hundredths of a radian inside the outermost views), by
+  // open_cut_margin_rad and open_cut_distance_m; the nearer extreme may lie
+  // in the wall's line, whose cells must stay. (Measured on 40 random worlds,
+  // three noise draws: worlds over 1 % spurious cells 10 -> 4 of 120, no
+  // truly occupied cell cut.)
+  double cut_margin_rad = 0.05;
+  double cut_distance_m = 0.05;
+  double open_cut_margin_rad = 0.1;
+  double open_cut_distance_m = 0.075;
   // Hinges closer than this are one door (the weaker is dropped).
   double min_door_separation_m = 0.5;
   // Beyond the paper, for whole logs (MapAll): a first pass learns which

@@ -230,6 +230,33 @@ TEST(DoorMapperTest, TheRegistrationsPositionPriorKeepsWallsAcrossTheCorridorThi
   EXPECT_EQ(with.eval.false_doors, 0);
 }
 
+TEST(DoorMapperTest, TheOpenExtremeIsCutOutWiderAndNoWallCellWithIt) {
+  // With pose noise a leaf that stood at its open angle for long is thick,
+  // and its line comes out inside the outermost views: the wider margins at
+  // that extreme clear what is left of it, and clear no cell the true map
+  // holds occupied (the closed extreme, in the wall's line, keeps the
+  // narrow ones).
+  MapperOptions noisy;
+  noisy.pose_noise_xy_m = 0.02;
+  noisy.pose_noise_theta_rad = 0.0087;
+  MapperOptions narrow = noisy;
+  narrow.open_cut_margin_rad = narrow.cut_margin_rad;
+  narrow.open_cut_distance_m = narrow.cut_distance_m;
+  const MappedWorld wide = MapWorld("maps/corridor-mapping.scenario.json", noisy);
+  const MappedWorld tight = MapWorld("maps/corridor-mapping.scenario.json", narrow);
+  EXPECT_LT(wide.eval.spurious_occupied_fraction, tight.eval.spurious_occupied_fraction);
+  int cleared = 0;
+  for (int y = 0; y < wide.map.grid.height(); ++y) {
+    for (int x = 0; x < wide.map.grid.width(); ++x) {
+      const CellIndex c{x, y};
+      if (tight.map.grid.State(c) != CellState::kOccupied || wide.map.grid.State(c) == CellState::kOccupied) continue;
+      ++cleared;
+      EXPECT_NE(wide.truth.grid.StateAt(wide.map.grid.CellToWorld(c)), CellState::kOccupied) << x << ", " << y;
+    }
+  }
+  EXPECT_GT(cleared, 0);
+}
+
 TEST(DoorMapperTest, HingeCellsAreNotSpuriousButCellsBesideThemAre) {
   // The truth's doorway is free; the leaf covers its hinge at every angle,
   // so an occupied hinge cell is static. A cell 0.15 m off the hinge, off
