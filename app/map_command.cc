@@ -31,6 +31,7 @@ struct MapArgs {
   std::string json;
   double noise_xy = 0.0, noise_theta = 0.0;
   uint64_t noise_seed = mapping::MapperOptions{}.seed;
+  double grid_offset = 0.0;
   double max_range = 50.0;
   double mark_range = mapping::MapperOptions{}.max_mark_range_m;
   bool single_pass = false;
@@ -98,6 +99,10 @@ int RunMap(const MapArgs& args) {
     min_corner = tm.grid.MinCorner();
     max_corner = tm.grid.MaxCorner();
     o.resolution_m = tm.grid.resolution();
+    // A diagnostic: the grid shifted off the truth's cells (real walls fall
+    // anywhere on a grid; a simulated world's lie on the truth's cells).
+    min_corner += Vec2(args.grid_offset, args.grid_offset);
+    max_corner += Vec2(args.grid_offset, args.grid_offset);
   }
   mapping::DoorMapper mapper(min_corner, max_corner, o);
   const bool tty = isatty(2);
@@ -131,6 +136,7 @@ int RunMap(const MapArgs& args) {
                            {"freed_points", mapper.stats().freed_points},
                            {"pose_noise", {args.noise_xy, args.noise_theta}},
                            {"noise_seed", args.noise_seed},
+                           {"grid_offset_m", args.grid_offset},
                            {"passes", o.two_pass ? 2 : 1}};
   const mapping::MapperStats& st = mapper.stats();
   if (st.registered_scans > 0) {
@@ -183,6 +189,10 @@ void AddMapCommand(CLI::App* app, Runner* run) {
   sub->add_option("--pose-noise-theta", args->noise_theta, "Gaussian pose noise added, theta (rad)")
       ->check(CLI::Range(0.0, 1.0));
   sub->add_option("--noise-seed", args->noise_seed, "Seed of the pose noise's draws (default 1)");
+  sub->add_option("--grid-offset", args->grid_offset,
+                  "With --truth: shift the grid this far (m, in x and y) off the truth map's cells, to see how the "
+                  "results depend on walls lying on cells (default 0: aligned)")
+      ->check(CLI::Range(-1.0, 1.0));
   sub->add_option("--max-range", args->max_range, "CARMEN readings at or beyond this are max range (m)");
   sub->add_option("--mark-range", args->mark_range,
                   "Returns from farther than this clear but do not mark (m; default 5: 0.5 deg of heading error "

@@ -8,9 +8,13 @@ simulate` drives it there and back, `doornav map --truth` maps it. Prints one
 row per world and per setting, and the worst door errors.
 
   bench/mapping_worlds.py --doornav build/app/doornav --seeds 1-20 [--noise]
-                          [--noise-seed N] [--check] [--json R] [--work DIR]
+                          [--noise-seed N] [--grid-offset M] [--check] [--json R]
+                          [--work DIR]
 
 --noise-seed picks the pose noise's draws (doornav map --noise-seed; default 1).
+--grid-offset shifts the mapping grid off the truth's cells (doornav map
+--grid-offset; the spurious fraction is then not meaningful: cells straddle
+the truth's).
 --check exits 1 unless, in every world, every detectable door is matched, no
 door is false, every hinge and length error is <= 0.05 m, and (without pose
 noise) the spurious occupied fraction is <= --max-spurious (default 0.01).
@@ -53,6 +57,7 @@ def main():
     p.add_argument("--seeds", type=seeds, default=seeds("1-10"), help="e.g. 1-20 or 3,7,9")
     p.add_argument("--noise", action="store_true", help="also map with 2 cm / 0.5 deg pose noise")
     p.add_argument("--noise-seed", type=int, default=1, help="seed of the pose noise (doornav map --noise-seed)")
+    p.add_argument("--grid-offset", type=float, default=0.0, help="doornav map --grid-offset (m)")
     p.add_argument("--check", action="store_true", help="exit 1 when a target is missed")
     p.add_argument("--max-spurious", type=float, default=0.01)
     p.add_argument("--json", help="write every row here")
@@ -75,7 +80,8 @@ def main():
             ok=lambda r: r.returncode == 0 or (r.returncode == 1 and "route finished" in r.stdout))
         for label, extra in settings:
             out = os.path.join(work, "map-%d-%s" % (seed, "noisy" if extra else "clean"))
-            run([args.doornav, "map", log, "--out", out, "--truth", scenario, "--json", out + ".json"] + extra)
+            run([args.doornav, "map", log, "--out", out, "--truth", scenario, "--json", out + ".json",
+                 "--grid-offset", str(args.grid_offset)] + extra)
             with open(out + ".json") as f:
                 r = json.load(f)
             found = [d for d in r["per_door"] if "found" in d]

@@ -148,9 +148,10 @@ struct MapperOptions {
   // door's first angle gives dynamic points rather than static ones).
   bool two_pass = true;
   // A heading beyond the observed range becomes the closed one when it lines
-  // up with the wall this much better than either extreme (occupied cells
-  // counted behind the hinge and past the free end, DoorMapper::ClosedScore).
-  double closed_score_margin = 4.0;
+  // up with the wall this much better than either extreme (points behind the
+  // hinge and past the free end with an occupied cell within half a cell
+  // across the line, DoorMapper::ClosedScore).
+  double closed_score_margin = 2.0;
   // Beyond the paper, in the second pass (MapAll): every pose is refined by
   // matching its scan to where the first pass's returns piled up, as a mapper
   // does whose poses carry registration error. The reference is the first
@@ -259,7 +260,7 @@ class DoorMapper {
   bool ExtendAlong(const std::vector<Vec2>& returns, const Vec2& centroid, const Vec2& u, double* s_lo,
                    double* s_hi) const;
   LeafCandidate Observed(const Vec2& a, const Vec2& b, int scan, const Vec2& origin) const;
-  double ClosedScore(const Vec2& hinge, double heading, double length) const;
+  double ClosedScore(const Vec2& hinge, double heading, double length, double half_width = 0.0) const;
   bool IsWallPiece(const Vec2& hinge_end, const Vec2& far_end) const;
   bool LiesOnWall(const LeafCandidate& c) const;
   Pose2 Register(const Pose2& guess, const LaserScan& scan) const;

@@ -257,6 +257,32 @@ TEST(DoorMapperTest, TheOpenExtremeIsCutOutWiderAndNoWallCellWithIt) {
   EXPECT_GT(cleared, 0);
 }
 
+TEST(DoorMapperTest, ClosedHeadingsAndLengthsHoldWhenWallsStraddleCells) {
+  // Real walls fall anywhere on the grid; a simulated world's lie on the
+  // truth's cells. With the grid half a cell off them a wall straddles two
+  // rows of cells, occupied in either, and the closed-heading score looks
+  // for it over a band a cell wide across the line (on the line alone the
+  // open extreme won for doors on such walls, and the length was then read
+  // from the closed one).
+  for (const char* world : {"maps/corridor-mapping.scenario.json", "maps/office-mapping.scenario.json"}) {
+    const Scenario s = LoadScenario(SourcePath(world));
+    const RosMap truth = LoadRosMap(s.map_file);
+    const std::vector<LogRecord> log = Simulate(s, truth.grid);
+    const Vec2 half(0.5 * truth.grid.resolution(), 0.5 * truth.grid.resolution());
+    DoorMapper m(truth.grid.MinCorner() + half, truth.grid.MaxCorner() + half);
+    m.MapAll(log);
+    const MappingEvaluation e = Evaluate(m.Finish(), s, truth.grid, log, MapperOptions{}.min_angle_diff_rad);
+    EXPECT_EQ(e.missed, 0) << world;
+    EXPECT_EQ(e.false_doors, 0) << world;
+    for (const DoorRow& d : e.doors) {
+      if (d.found.empty()) continue;
+      EXPECT_LT(d.closed_heading_error_rad, 0.1) << world << " " << d.id;
+      EXPECT_LT(d.length_error_m, 0.05) << world << " " << d.id;
+      EXPECT_LT(d.hinge_error_m, 0.05) << world << " " << d.id;
+    }
+  }
+}
+
 TEST(DoorMapperTest, HingeCellsAreNotSpuriousButCellsBesideThemAre) {
   // The truth's doorway is free; the leaf covers its hinge at every angle,
   // so an occupied hinge cell is static. A cell 0.15 m off the hinge, off
