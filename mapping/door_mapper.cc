@@ -85,7 +85,8 @@ void DoorMapper::UpdateCell(int i, float delta, std::vector<int>* went_low) {
 
 void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
   Pose2 map_T_laser = map_T_laser_in;
-  if (options_.pose_noise_xy_m > 0 || options_.pose_noise_theta_rad > 0) {
+  const bool add_noise = options_.pose_noise_xy_m > 0 || options_.pose_noise_theta_rad > 0;
+  if (add_noise) {
     std::normal_distribution<double> n(0.0, 1.0);
     map_T_laser.x += options_.pose_noise_xy_m * n(rng_);
     map_T_laser.y += options_.pose_noise_xy_m * n(rng_);
@@ -97,7 +98,7 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
   if (second_pass_ && !reference_hits_.empty()) {
     const Pose2 noisy = map_T_laser;
     map_T_laser = Register(map_T_laser, scan);
-    if (options_.pose_noise_xy_m > 0 || options_.pose_noise_theta_rad > 0) {
+    if (add_noise) {
       auto sq = [&](const Pose2& p) {
         return Eigen::Vector3d(std::pow(p.x - map_T_laser_in.x, 2), std::pow(p.y - map_T_laser_in.y, 2),
                                std::pow(AngleDiff(p.theta, map_T_laser_in.theta), 2));

@@ -43,6 +43,15 @@ struct MappedWorld {
   MappingEvaluation eval;
 };
 
+// The registration error the issue mimics: 2 cm and 0.5 deg of Gaussian
+// noise on every pose.
+MapperOptions WithPoseNoise() {
+  MapperOptions o;
+  o.pose_noise_xy_m = 0.02;
+  o.pose_noise_theta_rad = 0.0087;
+  return o;
+}
+
 MappedWorld MapWorld(const std::string& scenario, const MapperOptions& o = {}) {
   MappedWorld w{LoadScenario(SourcePath(scenario)), {}, {}, {}, {}};
   w.truth = LoadRosMap(w.scenario.map_file);
@@ -148,12 +157,7 @@ void PrintTo(const WorldCase& c, std::ostream* os) { *os << c.scenario << (c.noi
 class MappingWorldTest : public ::testing::TestWithParam<WorldCase> {};
 
 TEST_P(MappingWorldTest, EveryDetectableDoorMatchedNoFalseDoorErrorsWithinFiveCentimetres) {
-  MapperOptions o;
-  if (GetParam().noise) {
-    o.pose_noise_xy_m = 0.02;
-    o.pose_noise_theta_rad = 0.0087;
-  }
-  const MappedWorld w = MapWorld(GetParam().scenario, o);
+  const MappedWorld w = MapWorld(GetParam().scenario, GetParam().noise ? WithPoseNoise() : MapperOptions{});
   EXPECT_GE(w.eval.detectable_doors, 6);
   EXPECT_EQ(w.eval.missed, 0);
   EXPECT_EQ(w.eval.false_doors, 0);
@@ -198,9 +202,7 @@ TEST(DoorMapperTest, TheSecondPassFindsTheDoorsOnePassMissesAndLeavesNoTrace) {
 TEST(DoorMapperTest, RegistrationThinsTheWallsThatPoseNoiseThickens) {
   // Every pose 2 cm / 0.5 deg off: matched against where the first pass's
   // returns piled up, the second pass's walls come out thinner.
-  MapperOptions noisy;
-  noisy.pose_noise_xy_m = 0.02;
-  noisy.pose_noise_theta_rad = 0.0087;
+  MapperOptions noisy = WithPoseNoise();
   MapperOptions unregistered = noisy;
   unregistered.match_window_m = unregistered.match_window_rad = 0.0;
   const MappedWorld with = MapWorld("maps/corridor-mapping.scenario.json", noisy);
@@ -216,9 +218,7 @@ TEST(DoorMapperTest, TheRegistrationsPositionPriorKeepsWallsAcrossTheCorridorThi
   // noise became more along the corridor, and the walls across it (room
   // walls, the corridor's ends) thickened. The prior keeps the position
   // where the scan does not say otherwise.
-  MapperOptions noisy;
-  noisy.pose_noise_xy_m = 0.02;
-  noisy.pose_noise_theta_rad = 0.0087;
+  MapperOptions noisy = WithPoseNoise();
   MapperOptions flat = noisy;
   flat.match_prior_weight = 0.0;
   // office-mapping: 0.18 % of the occupied cells spurious with it, 0.63 %
@@ -236,9 +236,7 @@ TEST(DoorMapperTest, TheOpenExtremeIsCutOutWiderAndNoWallCellWithIt) {
   // that extreme clear what is left of it, and clear no cell the true map
   // holds occupied (the closed extreme, in the wall's line, keeps the
   // narrow ones).
-  MapperOptions noisy;
-  noisy.pose_noise_xy_m = 0.02;
-  noisy.pose_noise_theta_rad = 0.0087;
+  MapperOptions noisy = WithPoseNoise();
   MapperOptions narrow = noisy;
   narrow.open_cut_margin_rad = narrow.cut_margin_rad;
   narrow.open_cut_distance_m = narrow.cut_distance_m;
@@ -314,9 +312,7 @@ TEST(DoorMapperTest, ANearlyClosedLeafIsFoundFromItsDynamicFarHalfExtendedToTheH
   // registration error along the corridor moves: with the registration's
   // position prior off (as before it had one) o6 is then found only from a
   // view in mid-swing, if at all.
-  MapperOptions noisy;
-  noisy.pose_noise_xy_m = 0.02;
-  noisy.pose_noise_theta_rad = 0.0087;
+  MapperOptions noisy = WithPoseNoise();
   noisy.match_prior_weight = 0.0;
   MapperOptions unextended = noisy;
   unextended.extend_line_distance_m = 0.0;
