@@ -19,6 +19,7 @@ DoorParticleFilter::DoorParticleFilter(const OccupancyGrid& static_grid, std::ve
       options_(options),
       extractor_(options.lines) {
   BuildDoorGrid();
+  BuildDoorLevels();
   // The door term's constants: the end-point model's floor z_rand / z_max
   // (taken from the field itself) and z_hit.
   door_term_.floor = static_cast<float>(std::exp(field().LogLikelihoodOfDistance(1e9)));
@@ -100,12 +101,25 @@ void DoorParticleFilter::BuildDoorGrid() {
       }
     }
   }
-  door_cell_listed_.assign(door_cell_start_.size() - 1, 0);
   max_cell_doors_ = 1;
-  for (size_t cell = 0; cell < door_cell_listed_.size(); ++cell) {
+  for (size_t cell = 0; cell + 1 < door_cell_start_.size(); ++cell) {
     const int count = door_cell_start_[cell + 1] - door_cell_start_[cell];
-    door_cell_listed_[cell] = count != 0;
     max_cell_doors_ = std::max(max_cell_doors_, static_cast<size_t>(count));
+  }
+}
+
+void DoorParticleFilter::BuildDoorLevels() {
+  const LikelihoodField& f = field();
+  const double near_max = f.LogLikelihoodOfDistance(0.0) - options_.skip_door_below_max;
+  door_levels_.resize(f.levels().size());
+  for (int iy = 0; iy < f.height(); ++iy) {
+    for (int ix = 0; ix < f.width(); ++ix) {
+      const size_t i = static_cast<size_t>(iy) * f.width() + ix;
+      const int cell = (iy >> kDoorGridShift) * door_grid_w_ + (ix >> kDoorGridShift);
+      const bool listed = door_cell_start_[cell + 1] != door_cell_start_[cell];
+      const bool candidate = listed && f.LogLikelihoodAt(ix, iy) < near_max;
+      door_levels_[i] = static_cast<uint16_t>(f.levels()[i] | (candidate ? 0x100 : 0));
+    }
   }
 }
 
@@ -334,7 +348,6 @@ void DoorParticleFilter::AccumulateLogLikelihood(int begin, int end, double* log
   const std::vector<Vec2>& pts = door_points_;
   const size_t nb = pts.size();
   const LikelihoodField& f = field();
-  const double near_max = f.LogLikelihoodOfDistance(0.0) - options_.skip_door_below_max;
   // Per beam of the current particle: its static term and door-grid cell,
   // and the beams that may have a door term (listed without branching, so
   // this first pass runs as MCL's loop does). Their door triples are
@@ -355,13 +368,15 @@ void DoorParticleFilter::AccumulateLogLikelihood(int begin, int end, double* log
   const int* const point_door = door_point_door_.data();
   const int* const cell_start = door_cell_start_.data();
   const int* const cell_doors = door_cell_doors_.data();
-  const uint8_t* const listed = door_cell_listed_.data();
   const Door* const doors = doors_.data();
   const Vec2* const ref_dir = ref_dir_.data();
   const double* const ref_angle = ref_angle_.data();
   const float* const means = mean_.data();
   const float* const vars = var_.data();
   const int grid_w = door_grid_w_;
+  const uint16_t* const levels = door_levels_.data();
+  const size_t field_w = static_cast<size_t>(f.width());
+  const float log_p_min = f.log_p_min(), log_p_step = f.log_p_step(), log_p_outside = f.log_p_outside();
   float* const beam_static = end_static.data();
   int* const listed_beams = door_beams.data();
   for (int block = begin; block < end; block += kBlock) {
@@ -395,16 +410,17 @@ void DoorParticleFilter::AccumulateLogLikelihood(int begin, int end, double* log
         const double ey = py + s * points[b].x() + c * points[b].y();
         int ix = 0, iy = 0;
         const bool inside = f.Locate(ex, ey, &ix, &iy);
-        const double best = inside ? f.LogLikelihoodAt(ix, iy) : f.log_p_outside();
-        const int cell = (iy >> kDoorGridShift) * grid_w + (ix >> kDoorGridShift);
+        // (Outside, ix = iy = 0: cell 0 is read and not used.)
+        const uint32_t level = levels[static_cast<size_t>(iy) * field_w + ix];
+        const float best = inside ? log_p_min + log_p_step * static_cast<float>(level & 0xff) : log_p_outside;
         sum += best;
-        beam_static[b] = static_cast<float>(best);
+        beam_static[b] = best;
         // A door term is at most log(z_hit + z_rand / z_max), the static
         // term's maximum: an endpoint that already lies on a wall (within
         // ~3 cm) is not explained noticeably better by a leaf, and most cells
-        // have no door.
+        // have no door (door_levels_' bit 8).
         listed_beams[n_door] = static_cast<int>(b);
-        n_door += inside & listed[cell] & (best < near_max);
+        n_door += inside & (level >> 8);
       }
       log_lik[i] += sum;
       for (int m = 0; m < n_door; ++m) {

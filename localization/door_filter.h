@@ -196,10 +196,13 @@ class DoorParticleFilter : public ParticleFilter {
   int door_grid_w_ = 0, door_grid_h_ = 0;
   double door_grid_x0_ = 0, door_grid_y0_ = 0;
   std::vector<int> door_cell_start_, door_cell_doors_;
-  // 1 where a door-grid cell lists a door: a byte per cell (tens of kB) is
-  // what the importance loop tests for every beam.
-  std::vector<uint8_t> door_cell_listed_;
   size_t max_cell_doors_ = 1;  // the most doors one cell lists
+  // Per likelihood-field cell: its level in the field's table (low byte) and
+  // whether an endpoint there may get a door term (bit 8: its door-grid cell
+  // lists a door and its static term is below skip_door_below_max of the
+  // maximum). One load gives the importance loop both.
+  std::vector<uint16_t> door_levels_;
+  void BuildDoorLevels();
 
   // The update's beams split (OnBeamsSelected) into those whose endpoint no
   // particle can put in a cell listing a door (the static term alone, as

@@ -54,6 +54,11 @@ class LikelihoodField {
     return log_p_min_ + log_p_step_ * log_p_[static_cast<size_t>(iy) * width_ + ix];
   }
   float log_p_outside() const { return log_p_outside_; }
+  // The quantised table itself: log p at cell index iy * width + ix is
+  // log_p_min() + log_p_step() * levels()[index] (LogLikelihoodAt).
+  const std::vector<uint8_t>& levels() const { return log_p_; }
+  float log_p_min() const { return log_p_min_; }
+  float log_p_step() const { return log_p_step_; }
 
   // Distance (m, capped) to the nearest occupied cell.
   float Distance(double x, double y) const {
