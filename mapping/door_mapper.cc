@@ -429,10 +429,11 @@ bool DoorMapper::ExtendAlong(const std::vector<Vec2>& returns, const Vec2& centr
   return *s_lo < lo0 || *s_hi > hi0;
 }
 
-bool DoorMapper::IsWallPiece(const Vec2& hinge_end, const Vec2& far_end) const {
+bool DoorMapper::IsWallPiece(const Vec2& near_end, const Vec2& far_end) const {
   // A polygon edge that is a piece of a wall: the wall goes on past its far
-  // end. A leaf ends in free space (the leaf's own cells may be mapped).
-  const Vec2 u = (far_end - hinge_end).normalized();
+  // end, along the edge's line. A leaf ends in free space (the leaf's own
+  // cells may be mapped).
+  const Vec2 u = (far_end - near_end).normalized();
   int occupied = 0, seen = 0;
   for (double s = 0.1; s <= 0.3; s += grid_.resolution()) {
     const CellState st = grid_.StateAt(far_end + s * u);
@@ -545,8 +546,14 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
     }
     return false;
   };
-  auto is_leaf = [&](size_t k, const Vec2& hinge, const Vec2& far) {
-    return k < n_dynamic || !IsWallPiece(hinge, far);
+  // (Along the observation's own line: a hinge lies on the wall's centre
+  // line, a few centimetres behind the face a polygon edge runs along, and
+  // the line from the hinge to the edge's far end leaves the wall within
+  // the test's reach; 3 of 80 random worlds took such a piece of the wall
+  // behind the hinge for a leaf angle, which moved the hinge 5-9 cm.)
+  auto is_leaf = [&](size_t k, const Vec2& far) {
+    const Vec2& near_end = far == obs[k].a ? obs[k].b : obs[k].a;
+    return k < n_dynamic || !IsWallPiece(near_end, far);
   };
   // Hinge hypotheses: intersections of a dynamic candidate's line with
   // another observation's line at a distinguishable angle, near an end of
@@ -584,7 +591,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       if (std::abs(denom) < min_sin) continue;
       const Vec2 p = ci.a + ui * (Cross(cj.a - ci.a, uj) / denom);
       Vec2 fi, fj;
-      if (!at_end(ci, p, &fi) || !at_end(cj, p, &fj) || !is_leaf(j, p, fj)) continue;
+      if (!at_end(ci, p, &fi) || !at_end(cj, p, &fj) || !is_leaf(j, fj)) continue;
       const double diff = std::abs(AngleDiff(std::atan2(fi.y() - p.y(), fi.x() - p.x()),
                                              std::atan2(fj.y() - p.y(), fj.x() - p.x())));
       if (diff < options_.min_angle_diff_rad || diff > options_.max_rotation_rad) continue;
@@ -642,7 +649,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
     std::vector<AtHinge> at;
     for (size_t k = 0; k < obs.size(); ++k) {
       Vec2 far;
-      if (explained[k] || !at_end(obs[k], h0, &far) || !is_leaf(k, h0, far)) continue;
+      if (explained[k] || !at_end(obs[k], h0, &far) || !is_leaf(k, far)) continue;
       at.push_back({std::atan2(far.y() - h0.y(), far.x() - h0.x()), (far - h0).norm(), obs[k].scan, k < n_dynamic,
                     static_cast<int>(k)});
     }

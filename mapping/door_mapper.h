@@ -96,8 +96,11 @@ struct MapperOptions {
   int min_mode_observations = 3;
   // A door is at one angle at a time: two angles of a door are never seen in
   // one scan. Angles seen together in more than this fraction of the scans
-  // of the rarer one are two pieces of static structure (a corner).
-  double max_shared_scans = 0.1;
+  // of the rarer one are two pieces of static structure (a corner, or a
+  // leaf-long piece of wall between two doorways that once came with the
+  // leaf's own angle in 4 of 40 scans: 0.1 took it and lost the leaf's other
+  // angle; no door of 80 random worlds and the CARMEN logs needs more).
+  double max_shared_scans = 0.05;
   // Seen-occupied cells that turned free are collected over this many scans,
   // and lined once none has been added for freed_settle_scans (the whole
   // leaf, not its first 0.5 m).
@@ -261,7 +264,7 @@ class DoorMapper {
                    double* s_hi) const;
   LeafCandidate Observed(const Vec2& a, const Vec2& b, int scan, const Vec2& origin) const;
   double ClosedScore(const Vec2& hinge, double heading, double length, double half_width = 0.0) const;
-  bool IsWallPiece(const Vec2& hinge_end, const Vec2& far_end) const;
+  bool IsWallPiece(const Vec2& near_end, const Vec2& far_end) const;
   bool LiesOnWall(const LeafCandidate& c) const;
   Pose2 Register(const Pose2& guess, const LaserScan& scan) const;
 

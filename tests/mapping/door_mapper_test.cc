@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
@@ -186,6 +187,58 @@ INSTANTIATE_TEST_SUITE_P(Worlds, MappingWorldTest,
                            for (char& c : name) c = c == '-' ? '_' : c;
                            return name + (info.param.noise ? "_pose_noise" : "");
                          });
+
+// A world of maps/make_worlds.py --random SEED, written to the test's
+// temporary directory, mapped as MapWorld maps a shipped one.
+MappedWorld MapRandomWorld(int seed, const MapperOptions& o = {}) {
+  const std::string dir = ::testing::TempDir() + "doornav_random_" + std::to_string(seed);
+  std::filesystem::create_directories(dir);
+  const std::string cmd = "python3 " + SourcePath("maps/make_worlds.py") + " --random " + std::to_string(seed) +
+                          " --out " + dir + " > /dev/null";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  MappedWorld w{LoadScenario(dir + "/random-" + std::to_string(seed) + ".scenario.json"), {}, {}, {}, {}};
+  w.truth = LoadRosMap(w.scenario.map_file);
+  w.log = Simulate(w.scenario, w.truth.grid);
+  w.map = MapLog(w.log, w.truth.grid, o).Finish();
+  w.eval = Evaluate(w.map, w.scenario, w.truth.grid, w.log, o.min_angle_diff_rad);
+  return w;
+}
+
+double WorstHingeError(const MappingEvaluation& e) {
+  double worst = 0.0;
+  for (const DoorRow& row : e.doors) {
+    if (!row.found.empty()) worst = std::max(worst, row.hinge_error_m);
+  }
+  return worst;
+}
+
+TEST(DoorMapperTest, APieceOfWallAtTheHingeIsNotALeafAngle) {
+  // Doors seen only open, at two angles, with the wall behind the hinge in
+  // view: a leaf-long piece of that wall seen from the hinge is a candidate
+  // angle ~2.5 rad from the leaf's. In random-42 the wall's face, a few
+  // centimetres in front of the hinge, was tested for running on along the
+  // line from the hinge (which leaves the wall) instead of its own; in
+  // random-78 the piece, between two doorways, came with the leaf's own
+  // angle in 4 of 40 scans (max_shared_scans 0.1 took it). Either way the
+  // hinge moved 5-9 cm, the closed heading was the wall's and the wall was
+  // cut out of the grid.
+  for (const int seed : {42, 78}) {
+    const MappedWorld w = MapRandomWorld(seed);
+    EXPECT_EQ(w.eval.missed, 0) << seed;
+    EXPECT_EQ(w.eval.false_doors, 0) << seed;
+    for (const DoorRow& row : w.eval.doors) {
+      if (row.found.empty()) continue;
+      EXPECT_LE(row.hinge_error_m, 0.05) << seed << " " << row.id;
+      EXPECT_LE(row.length_error_m, 0.05) << seed << " " << row.id;
+      // (The wall's heading was 0.7-0.8 rad off; random-78's r3, never
+      // seen nearer closed than 0.11 rad, has its closed heading that far off.)
+      EXPECT_LE(row.closed_heading_error_rad, 0.3) << seed << " " << row.id;
+    }
+  }
+  MapperOptions lenient;
+  lenient.max_shared_scans = 0.1;
+  EXPECT_GT(WorstHingeError(MapRandomWorld(78, lenient).eval), 0.05);
+}
 
 TEST(DoorMapperTest, TheSecondPassFindsTheDoorsOnePassMissesAndLeavesNoTrace) {
   MapperOptions one;
