@@ -348,8 +348,8 @@ void DoorParticleFilter::AccumulateLogLikelihood(int begin, int end, double* log
   const std::vector<Vec2>& pts = door_points_;
   const size_t nb = pts.size();
   const LikelihoodField& f = field();
-  // Per beam of the current particle: its static term and door-grid cell,
-  // and the beams that may have a door term (listed without branching, so
+  // Per beam of the current particle: its static term, and the beams that
+  // may have a door term (listed without branching from door_levels_, so
   // this first pass runs as MCL's loop does). Their door triples are
   // gathered for a block of particles and evaluated together.
   thread_local std::vector<float> end_static;
