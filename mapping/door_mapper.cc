@@ -771,7 +771,21 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       }
       if (far.empty()) return 0.0;
       std::sort(far.begin(), far.end());
-      return far[std::min(far.size() - 1, far.size() * 3 / 4)];
+      const double upper_quartile = far[std::min(far.size() - 1, far.size() * 3 / 4)];
+      // The longest views as a group: those within length_group_window_m of
+      // the min_length_observations-th longest (a few longer stray views
+      // do not count); when they are at least length_group_fraction of
+      // all, their median, if longer. A leaf half hidden in most views
+      // gives two groups of far ends, and the upper quartile can fall
+      // between them.
+      const size_t k = std::min<size_t>(far.size(), std::max(1, options_.min_length_observations));
+      const double top = far[far.size() - k];
+      const auto first = std::lower_bound(far.begin(), far.end(), top - options_.length_group_window_m);
+      const size_t group = static_cast<size_t>(far.end() - first);
+      if (options_.length_group_fraction <= 0 || group < options_.length_group_fraction * far.size()) {
+        return upper_quartile;
+      }
+      return std::max(upper_quartile, *(first + group / 2));
     };
     double longest = 0.0;
     for (const Mode* m : taken_modes) longest = std::max(longest, length_at(*m));

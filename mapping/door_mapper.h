@@ -128,6 +128,14 @@ struct MapperOptions {
   // A door's length is read from the angles seen at least this often (a
   // piece of wall seen a few times past the hinge must not lengthen it).
   int min_length_observations = 5;
+  // Per angle the length is the upper quartile of the views' far ends, or
+  // the median of the longest views when they form a group: those within
+  // length_group_window_m of the min_length_observations-th longest, if
+  // they are at least length_group_fraction of the views (0: off). A leaf
+  // half hidden in most views gives two groups, and the quartile can fall
+  // between them (random-12's r2 with pose noise: 0.94 m of 1.0).
+  double length_group_window_m = 0.06;
+  double length_group_fraction = 0.2;
   // Leaves are cut out of the finished grid over their swept sector widened
   // by cut_margin_rad (out to the leaf's length plus a cell) and within
   // cut_distance_m of the leaf at either extreme. At the extreme farther

@@ -240,6 +240,27 @@ TEST(DoorMapperTest, APieceOfWallAtTheHingeIsNotALeafAngle) {
   EXPECT_GT(WorstHingeError(MapRandomWorld(78, lenient).eval), 0.05);
 }
 
+double WorstLengthError(const MappingEvaluation& e) {
+  double worst = 0.0;
+  for (const DoorRow& row : e.doors) {
+    if (!row.found.empty()) worst = std::max(worst, row.length_error_m);
+  }
+  return worst;
+}
+
+TEST(DoorMapperTest, ALeafHalfHiddenInMostViewsIsAsLongAsItsLongestGroupOfViews) {
+  // random-12's r2 (1.0 m) with pose noise: most views end at 0.75-0.82 m
+  // (the far part hidden), the rest at 0.93-1.01; the upper quartile of all
+  // fell between the groups (0.94 m), the longest group's median does not.
+  const MappedWorld w = MapRandomWorld(12, WithPoseNoise());
+  EXPECT_EQ(w.eval.missed, 0);
+  EXPECT_EQ(w.eval.false_doors, 0);
+  EXPECT_LE(WorstLengthError(w.eval), 0.05);
+  MapperOptions quartile = WithPoseNoise();
+  quartile.length_group_fraction = 0.0;
+  EXPECT_GT(WorstLengthError(MapRandomWorld(12, quartile).eval), 0.05);
+}
+
 TEST(DoorMapperTest, TheSecondPassFindsTheDoorsOnePassMissesAndLeavesNoTrace) {
   MapperOptions one;
   one.two_pass = false;
