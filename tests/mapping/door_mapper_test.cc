@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -53,13 +54,18 @@ MapperOptions WithPoseNoise() {
   return o;
 }
 
-MappedWorld MapWorld(const std::string& scenario, const MapperOptions& o = {}) {
-  MappedWorld w{LoadScenario(SourcePath(scenario)), {}, {}, {}, {}};
+// Simulates the scenario's log and maps it, evaluated against its truth.
+MappedWorld MapScenario(Scenario scenario, const MapperOptions& o) {
+  MappedWorld w{std::move(scenario), {}, {}, {}, {}};
   w.truth = LoadRosMap(w.scenario.map_file);
   w.log = Simulate(w.scenario, w.truth.grid);
   w.map = MapLog(w.log, w.truth.grid, o).Finish();
   w.eval = Evaluate(w.map, w.scenario, w.truth.grid, w.log, o.min_angle_diff_rad);
   return w;
+}
+
+MappedWorld MapWorld(const std::string& scenario, const MapperOptions& o = {}) {
+  return MapScenario(LoadScenario(SourcePath(scenario)), o);
 }
 
 double SpuriousFraction(const OccupancyGrid& ours, const OccupancyGrid& truth) {
@@ -196,18 +202,14 @@ MappedWorld MapRandomWorld(int seed, const MapperOptions& o = {}) {
   const std::string cmd = "python3 " + SourcePath("maps/make_worlds.py") + " --random " + std::to_string(seed) +
                           " --out " + dir + " > /dev/null";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
-  MappedWorld w{LoadScenario(dir + "/random-" + std::to_string(seed) + ".scenario.json"), {}, {}, {}, {}};
-  w.truth = LoadRosMap(w.scenario.map_file);
-  w.log = Simulate(w.scenario, w.truth.grid);
-  w.map = MapLog(w.log, w.truth.grid, o).Finish();
-  w.eval = Evaluate(w.map, w.scenario, w.truth.grid, w.log, o.min_angle_diff_rad);
-  return w;
+  return MapScenario(LoadScenario(dir + "/random-" + std::to_string(seed) + ".scenario.json"), o);
 }
 
-double WorstHingeError(const MappingEvaluation& e) {
+// The largest of one error (a DoorRow member) over the doors found.
+double WorstError(const MappingEvaluation& e, double DoorRow::*error) {
   double worst = 0.0;
   for (const DoorRow& row : e.doors) {
-    if (!row.found.empty()) worst = std::max(worst, row.hinge_error_m);
+    if (!row.found.empty()) worst = std::max(worst, row.*error);
   }
   return worst;
 }
@@ -237,15 +239,7 @@ TEST(DoorMapperTest, APieceOfWallAtTheHingeIsNotALeafAngle) {
   }
   MapperOptions lenient;
   lenient.max_shared_scans = 0.1;
-  EXPECT_GT(WorstHingeError(MapRandomWorld(78, lenient).eval), 0.05);
-}
-
-double WorstLengthError(const MappingEvaluation& e) {
-  double worst = 0.0;
-  for (const DoorRow& row : e.doors) {
-    if (!row.found.empty()) worst = std::max(worst, row.length_error_m);
-  }
-  return worst;
+  EXPECT_GT(WorstError(MapRandomWorld(78, lenient).eval, &DoorRow::hinge_error_m), 0.05);
 }
 
 TEST(DoorMapperTest, ALeafHalfHiddenInMostViewsIsAsLongAsItsLongestGroupOfViews) {
@@ -255,10 +249,10 @@ TEST(DoorMapperTest, ALeafHalfHiddenInMostViewsIsAsLongAsItsLongestGroupOfViews)
   const MappedWorld w = MapRandomWorld(12, WithPoseNoise());
   EXPECT_EQ(w.eval.missed, 0);
   EXPECT_EQ(w.eval.false_doors, 0);
-  EXPECT_LE(WorstLengthError(w.eval), 0.05);
+  EXPECT_LE(WorstError(w.eval, &DoorRow::length_error_m), 0.05);
   MapperOptions quartile = WithPoseNoise();
   quartile.length_group_fraction = 0.0;
-  EXPECT_GT(WorstLengthError(MapRandomWorld(12, quartile).eval), 0.05);
+  EXPECT_GT(WorstError(MapRandomWorld(12, quartile).eval, &DoorRow::length_error_m), 0.05);
 }
 
 TEST(DoorMapperTest, TheSecondPassFindsTheDoorsOnePassMissesAndLeavesNoTrace) {
