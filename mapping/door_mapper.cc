@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include <Eigen/LU>
@@ -12,7 +13,7 @@
 namespace doornav::mapping {
 namespace {
 
-constexpr uint8_t kTransient = 1, kSeenOccupied = 2, kReported = 4, kCrossed = 8;
+constexpr uint8_t kTransient = 1, kSeenOccupied = 2, kReported = 4, kCrossed = 8, kDynamicSeenOccupied = 16;
 
 // Visits the cells a segment passes through, from `a`'s cell to `b`'s cell
 // (Amanatides & Woo 1987); `last` says whether b's own cell is visited.
@@ -46,6 +47,26 @@ void Traverse(const OccupancyGrid& g, const Vec2& a, const Vec2& b, bool last, c
   }
 }
 
+// Single-linkage clusters of points closer than eps (Eq. 1): each point's
+// cluster, as the index of one of its points.
+std::vector<int> ClusterLabels(const std::vector<Vec2>& points, double eps) {
+  const int n = static_cast<int>(points.size());
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  const double eps2 = eps * eps;
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      if ((points[i] - points[j]).squaredNorm() < eps2) parent[find(i)] = find(j);
+    }
+  }
+  for (int i = 0; i < n; ++i) parent[i] = find(i);
+  return parent;
+}
+
 double Prob(float l) { return 1.0 - 1.0 / (1.0 + std::exp(static_cast<double>(l))); }
 
 }  // namespace
@@ -61,6 +82,14 @@ DoorMapper::DoorMapper(const Vec2& min_corner, const Vec2& max_corner, const Map
   sum_x_.assign(n, 0.0f);
   sum_y_.assign(n, 0.0f);
   hits_.assign(n, 0);
+  if (options.dynamic_freed) {
+    dyn_log_odds_.assign(n, 0.0f);
+    dyn_sum_x_.assign(n, 0.0f);
+    dyn_sum_y_.assign(n, 0.0f);
+    dyn_hits_.assign(n, 0);
+    dyn_first_scan_.assign(n, 0);
+    dyn_last_scan_.assign(n, 0);
+  }
   if (options.two_pass && (options.match_window_m > 0 || options.match_window_rad > 0)) {
     ref_width_ = static_cast<int>(std::ceil(grid_.width() * options.resolution_m / options.match_resolution_m));
     ref_height_ = static_cast<int>(std::ceil(grid_.height() * options.resolution_m / options.match_resolution_m));
@@ -74,6 +103,24 @@ void DoorMapper::UpdateCell(int i, float delta, std::vector<int>* went_low) {
                                  static_cast<float>(options_.clamp_log_odds));
   grid_.set_log_odds(i, after);
   if (delta < 0) flags_[i] |= kCrossed;
+  // A transient cell's own log-odds over its dynamic hits (dynamic_freed):
+  // once above high_probability and now below low_probability, the dynamic
+  // object that held it has gone; its mean point joins the freed set if it
+  // stood there for a while.
+  if (delta < 0 && !dyn_hits_.empty() && dyn_hits_[i] > 0) {
+    float& d = dyn_log_odds_[i];
+    d = std::max(d + delta, static_cast<float>(-options_.clamp_log_odds));
+    if (Prob(d) < options_.low_probability) {
+      const bool held = dyn_last_scan_[i] - dyn_first_scan_[i] >= options_.freed_min_held_scans;
+      if ((flags_[i] & kDynamicSeenOccupied) && held) {
+        freed_.push_back({Vec2(dyn_sum_x_[i] / dyn_hits_[i], dyn_sum_y_[i] / dyn_hits_[i]), stats_.scans - 1, true});
+        ++stats_.freed_points;
+      }
+      flags_[i] &= ~kDynamicSeenOccupied;
+      d = dyn_sum_x_[i] = dyn_sum_y_[i] = 0.0f;
+      dyn_hits_[i] = 0;
+    }
+  }
   const double p = Prob(after);
   if (p > options_.high_probability) {
     flags_[i] |= kSeenOccupied;
@@ -145,9 +192,19 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
     const int i = grid_.Index(c);
     if (flags_[i] & kTransient) {
       // A measurement in a cell once seen free: a dynamic object (Fig. 2a).
-      // It does not update the grid.
+      // It does not update the grid, only the cell's dynamic log-odds.
       dynamic.push_back(e);
       ++stats_.dynamic_points;
+      if (options_.dynamic_freed) {
+        float& d = dyn_log_odds_[i];
+        d = std::min(d + hit, static_cast<float>(options_.clamp_log_odds));
+        dyn_sum_x_[i] += static_cast<float>(e.x());
+        dyn_sum_y_[i] += static_cast<float>(e.y());
+        if (dyn_hits_[i] == 0) dyn_first_scan_[i] = scan_index;
+        dyn_last_scan_[i] = scan_index;
+        if (dyn_hits_[i] < 65535) ++dyn_hits_[i];
+        if (Prob(d) > options_.high_probability) flags_[i] |= kDynamicSeenOccupied;
+      }
       continue;
     }
     UpdateCell(i, hit, &went_low);
@@ -187,7 +244,7 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
     }
     if ((flags_[i] & kSeenOccupied) && !(flags_[i] & kReported) && hits_[i] > 0) {
       flags_[i] |= kReported;
-      freed_.emplace_back(Vec2(sum_x_[i] / hits_[i], sum_y_[i] / hits_[i]), scan_index);
+      freed_.push_back({Vec2(sum_x_[i] / hits_[i], sum_y_[i] / hits_[i]), scan_index, false});
       ++stats_.freed_points;
     }
   }
@@ -202,16 +259,53 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
           .push_back(Observed(map_T_laser * sg.a, map_T_laser * sg.b, scan_index, origin));
     }
   }
-  // The freed set: points of the last freed_window_scans scans, lined once
-  // it has stopped growing (a leaf's cells turn free over several scans).
+  LineFreedSet(scan_index, origin);
+}
+
+void DoorMapper::LineFreedSet(int scan_index, const Vec2& origin) {
+  // The freed set: points of the last freed_window_scans scans. Each group
+  // of them (clusters, Eq. 1) is lined once it has stopped growing for
+  // freed_settle_scans (a leaf's cells turn free over several scans; a group
+  // elsewhere still growing does not hold it back).
   freed_.erase(std::remove_if(freed_.begin(), freed_.end(),
-                              [&](const auto& f) { return scan_index - f.second > options_.freed_window_scans; }),
+                              [&](const Freed& f) { return scan_index - f.scan > options_.freed_window_scans; }),
                freed_.end());
-  if (!freed_.empty() && scan_index - freed_.back().second >= options_.freed_settle_scans) {
-    std::vector<Vec2> pts;
-    for (const auto& f : freed_) pts.push_back(f.first);
-    FindLines(pts, scan_index, origin);
-    freed_.clear();  // used: do not find it again
+  if (freed_.empty()) return;
+  std::vector<Vec2> points;
+  for (const Freed& f : freed_) points.push_back(f.point);
+  const std::vector<int> label = ClusterLabels(points, options_.cluster_eps_m);
+  std::vector<int> latest(points.size(), std::numeric_limits<int>::min());
+  for (size_t i = 0; i < points.size(); ++i) latest[label[i]] = std::max(latest[label[i]], freed_[i].scan);
+  std::vector<Vec2> leaf_points;
+  std::vector<bool> was_dynamic;
+  std::vector<Freed> growing;
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (scan_index - latest[label[i]] >= options_.freed_settle_scans) {
+      leaf_points.push_back(freed_[i].point);
+      was_dynamic.push_back(freed_[i].dynamic);
+    } else {
+      growing.push_back(freed_[i]);
+    }
+  }
+  freed_ = std::move(growing);  // the settled ones are used: not found again
+  if (leaf_points.empty()) return;
+  const size_t first = candidates_.size();
+  FindLines(leaf_points, scan_index, origin);
+  for (size_t k = first; k < candidates_.size(); ++k) {
+    LeafCandidate& c = candidates_[k];
+    c.freed = true;
+    // Cells beside the wall or the frame, within two cells of an end, never
+    // turn transient (their neighbourhood holds the wall): they may be static.
+    const double len = (c.b - c.a).norm();
+    const Vec2 u = (c.b - c.a) / len;
+    bool free_before = true;
+    for (size_t i = 0; i < leaf_points.size(); ++i) {
+      if (PointSegmentDistance(leaf_points[i], {c.a, c.b}) > options_.cluster_eps_m) continue;
+      const double t = (leaf_points[i] - c.a).dot(u);
+      const bool at_an_end = t < 2 * grid_.resolution() || t > len - 2 * grid_.resolution();
+      free_before = free_before && (at_an_end || was_dynamic[i]);
+    }
+    c.free_held_free = free_before;
   }
 }
 
@@ -301,6 +395,10 @@ void DoorMapper::StartSecondPass() {
   std::fill(sum_x_.begin(), sum_x_.end(), 0.0f);
   std::fill(sum_y_.begin(), sum_y_.end(), 0.0f);
   std::fill(hits_.begin(), hits_.end(), 0);
+  std::fill(dyn_log_odds_.begin(), dyn_log_odds_.end(), 0.0f);
+  std::fill(dyn_sum_x_.begin(), dyn_sum_x_.end(), 0.0f);
+  std::fill(dyn_sum_y_.begin(), dyn_sum_y_.end(), 0.0f);
+  std::fill(dyn_hits_.begin(), dyn_hits_.end(), 0);
   for (int i = 0; i < grid_.width() * grid_.height(); ++i) grid_.set_log_odds(i, 0.0f);
   candidates_.clear();
   freed_.clear();
@@ -336,20 +434,9 @@ void DoorMapper::FindLines(const std::vector<Vec2>& points, int scan, const Vec2
   const int n = static_cast<int>(points.size());
   if (n < options_.min_cluster_points) return;
   // Eq. (1): single-linkage clusters of points closer than eps.
-  std::vector<int> parent(n);
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](int i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  };
-  const double eps2 = options_.cluster_eps_m * options_.cluster_eps_m;
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) {
-      if ((points[i] - points[j]).squaredNorm() < eps2) parent[find(i)] = find(j);
-    }
-  }
+  const std::vector<int> label = ClusterLabels(points, options_.cluster_eps_m);
   std::vector<std::vector<int>> clusters(n);
-  for (int i = 0; i < n; ++i) clusters[find(i)].push_back(i);
+  for (int i = 0; i < n; ++i) clusters[label[i]].push_back(i);
   for (const std::vector<int>& c : clusters) {
     if (static_cast<int>(c.size()) < options_.min_cluster_points) continue;
     // Eq. (2): every point pair farther apart than delta is a candidate line.
@@ -488,6 +575,8 @@ struct AtHinge {
   int scan;
   bool dynamic;
   int observation;
+  bool freed = false;
+  bool free_held_free = false;
 };
 
 // Observations at one hinge whose headings lie close together: one angle.
@@ -496,6 +585,7 @@ struct Mode {
   std::vector<int> scans;  // sorted, unique
   double heading = 0.0;
   int dynamic = 0;
+  int free_held_free = 0;
 };
 
 size_t SharedScans(const Mode& a, const Mode& b) {
@@ -651,7 +741,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       Vec2 far;
       if (explained[k] || !at_end(obs[k], h0, &far) || !is_leaf(k, far)) continue;
       at.push_back({std::atan2(far.y() - h0.y(), far.x() - h0.x()), (far - h0).norm(), obs[k].scan, k < n_dynamic,
-                    static_cast<int>(k)});
+                    static_cast<int>(k), k < n_dynamic && obs[k].freed, k < n_dynamic && obs[k].free_held_free});
     }
     // Wall edges through the hinge: the wall on either side of it, as an
     // angle of the leaf when the edge runs on for a leaf's length (a closed
@@ -684,7 +774,10 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
         cs += std::cos(a->heading);
         sn += std::sin(a->heading);
         m.dynamic += a->dynamic;
-        m.scans.push_back(a->scan);
+        m.free_held_free += a->free_held_free;
+        // (A line of the freed set is not seen in the scan that lined it:
+        // the leaf stood there before.)
+        if (!a->freed) m.scans.push_back(a->scan);
       }
       m.heading = std::atan2(sn, cs);
       std::sort(m.scans.begin(), m.scans.end());
@@ -715,7 +808,9 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
     int most_dynamic = 0;
     for (const Mode& m : modes) most_dynamic = std::max(most_dynamic, m.dynamic);
     std::stable_partition(modes.begin(), modes.end(), [&](const Mode& m) { return m.dynamic == most_dynamic; });
-    if (modes.front().dynamic < options_.min_dynamic_observations) continue;
+    // (Or a line of the freed set whose cells were free, held the leaf and
+    // were free again: a door seen standing at an angle and then gone.)
+    if (modes.front().dynamic < options_.min_dynamic_observations && modes.front().free_held_free == 0) continue;
     const double ref = modes.front().heading;
     std::vector<const Mode*> taken_modes;
     // Never seen together with an angle taken so far.

@@ -102,10 +102,28 @@ struct MapperOptions {
   // angle; no door of 80 random worlds and the CARMEN logs needs more).
   double max_shared_scans = 0.05;
   // Seen-occupied cells that turned free are collected over this many scans,
-  // and lined once none has been added for freed_settle_scans (the whole
-  // leaf, not its first 0.5 m).
+  // and each group of them (Eq. 1) is lined once none has been added to it
+  // for freed_settle_scans (the whole leaf, not its first 0.5 m; a group
+  // elsewhere still growing does not hold it back: with pose noise cells by
+  // the walls are freed all the time).
   int freed_window_scans = 30;
   int freed_settle_scans = 5;
+  // Beyond the paper: transient cells keep a second log-odds of their own,
+  // over the dynamic measurements in them (which do not update the grid).
+  // When it rises above high_probability and later falls below
+  // low_probability, the cell's mean dynamic point joins the freed set too,
+  // if its dynamic hits spanned at least freed_min_held_scans scans (a leaf
+  // stands still; a person walking by holds a cell for a few scans). With
+  // two passes, a door first seen closed in a doorway the first pass saw
+  // free is dynamic from the second pass's first scan, so its cells are
+  // never seen-occupied; seen from afar, its returns lie farther apart than
+  // cluster_eps_m and give no line in any one scan (random-59's r2: 4-9
+  // returns per scan over 56 scans, then freed as one 0.75 m line). A first
+  // angle with such a line (every cell of it dynamic but those within two
+  // cells of its ends, beside the wall and the frame) needs no
+  // min_dynamic_observations.
+  bool dynamic_freed = true;
+  int freed_min_held_scans = 10;
   // Beyond the paper: leaf-length segments of the scans' own polygons (static
   // measurements too) are leaf observations: a door that opens into a room
   // the robot had never seen gives no dynamic points at its new angle. Every
@@ -201,6 +219,11 @@ struct MapperOptions {
 struct LeafCandidate {
   Vec2 a, b;
   int scan = 0;
+  bool freed = false;  // lined from the freed set
+  // Lined from the freed set, and every cell of it was free before the
+  // leaf stood there (its hits were dynamic), held it for a while and was
+  // free again after.
+  bool free_held_free = false;
 };
 
 struct MapperStats {
@@ -261,6 +284,8 @@ class DoorMapper {
 
  private:
   void UpdateCell(int index, float delta, std::vector<int>* went_low);
+  // Lines the groups of the freed set that have stopped growing.
+  void LineFreedSet(int scan_index, const Vec2& origin);
   // returns: the scan's end points, to extend short dynamic lines (none for
   // the freed set, which spans scans).
   void FindLines(const std::vector<Vec2>& points, int scan, const Vec2& origin,
@@ -282,10 +307,22 @@ class DoorMapper {
   std::vector<uint8_t> flags_;          // kTransient | kSeenOccupied | kReported
   std::vector<float> sum_x_, sum_y_;    // mean hit point per cell
   std::vector<uint16_t> hits_;
+  // The same for the dynamic measurements in transient cells: their own
+  // log-odds, mean point, count, and the scans of the first and last.
+  std::vector<float> dyn_log_odds_, dyn_sum_x_, dyn_sum_y_;
+  std::vector<uint16_t> dyn_hits_;
+  std::vector<int> dyn_first_scan_, dyn_last_scan_;
   std::vector<LeafCandidate> candidates_;
   std::vector<LeafCandidate> scan_segments_;  // leaf-length polygon edges of every scan
   std::vector<LeafCandidate> wall_segments_;  // longer edges (walls; closed flush doors)
-  std::vector<std::pair<Vec2, int>> freed_;  // point, scan
+  // A point of the freed set: a cell's mean point, the scan that freed it,
+  // and whether its hits were dynamic (a transient cell's).
+  struct Freed {
+    Vec2 point;
+    int scan;
+    bool dynamic;
+  };
+  std::vector<Freed> freed_;
   bool second_pass_ = false;
   std::vector<float> reference_hits_;  // the first pass's end points per fine cell; then log(1 + them), blurred
   int ref_width_ = 0, ref_height_ = 0;

@@ -255,6 +255,41 @@ TEST(DoorMapperTest, ALeafHalfHiddenInMostViewsIsAsLongAsItsLongestGroupOfViews)
   EXPECT_GT(WorstError(MapRandomWorld(12, quartile).eval, &DoorRow::length_error_m), 0.05);
 }
 
+TEST(DoorMapperTest, ADoorSeenClosedFromAfarAndThenOpenIsFoundFromItsFreedCells) {
+  // random-59's r2 stands closed in a doorway the first pass saw free, so in
+  // the second pass its returns are dynamic from the first scan and its
+  // cells never seen-occupied; seen from afar, 4-9 returns per scan lie
+  // farther apart than cluster_eps_m and line in no scan. Its cells' own
+  // dynamic log-odds rose and, when it opened, fell: the freed set lines it.
+  const MappedWorld w = MapRandomWorld(59);
+  EXPECT_EQ(w.eval.detectable_doors, 4);
+  EXPECT_EQ(w.eval.missed, 0);
+  EXPECT_EQ(w.eval.false_doors, 0);
+  EXPECT_LE(WorstError(w.eval, &DoorRow::hinge_error_m), 0.05);
+  EXPECT_LE(WorstError(w.eval, &DoorRow::length_error_m), 0.05);
+  EXPECT_LE(w.eval.spurious_occupied_fraction, 0.01);
+  MapperOptions without;
+  without.dynamic_freed = false;
+  const MappedWorld lost = MapRandomWorld(59, without);
+  EXPECT_EQ(lost.eval.missed, 1);
+  EXPECT_GT(lost.eval.spurious_occupied_fraction, 0.01);  // its leaf stays a wall
+}
+
+TEST(DoorMapperTest, APersonsTrackInTheFreedSetIsNoLeaf) {
+  // People crossing the corridor hold transient cells for a few scans each,
+  // one after another: their cells freed in a row form a leaf-long line. A
+  // freed transient cell must have held its dynamic hits for
+  // freed_min_held_scans; without that, random-39 with pose noise had a
+  // false door where a person's track met the corridor wall (the wall's
+  // edges through that point gave the other angle).
+  const MappedWorld w = MapRandomWorld(39, WithPoseNoise());
+  EXPECT_EQ(w.eval.missed, 0);
+  EXPECT_EQ(w.eval.false_doors, 0);
+  MapperOptions brief = WithPoseNoise();
+  brief.freed_min_held_scans = 0;
+  EXPECT_EQ(MapRandomWorld(39, brief).eval.false_doors, 1);
+}
+
 TEST(DoorMapperTest, TheSecondPassFindsTheDoorsOnePassMissesAndLeavesNoTrace) {
   MapperOptions one;
   one.two_pass = false;
