@@ -220,9 +220,9 @@ struct LeafCandidate {
   Vec2 a, b;
   int scan = 0;
   bool freed = false;  // lined from the freed set
-  // Lined from the freed set, and every cell of it was free before the
-  // leaf stood there (its hits were dynamic), held it for a while and was
-  // free again after.
+  // Lined from the freed set, and every cell of it but those within two
+  // cells of its ends was free before the leaf stood there (its hits were
+  // dynamic), held it for a while and was free again after.
   bool free_held_free = false;
 };
 
