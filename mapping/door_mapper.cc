@@ -810,7 +810,9 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
     std::stable_partition(modes.begin(), modes.end(), [&](const Mode& m) { return m.dynamic == most_dynamic; });
     // (Or a line of the freed set whose cells were free, held the leaf and
     // were free again: a door seen standing at an angle and then gone.)
-    if (modes.front().dynamic < options_.min_dynamic_observations && modes.front().free_held_free == 0) continue;
+    const bool few_dynamic =
+        modes.front().dynamic < options_.min_dynamic_observations && modes.front().free_held_free == 0;
+    if (few_dynamic && modes.front().dynamic < options_.min_dynamic_observations_after_long) continue;
     const double ref = modes.front().heading;
     std::vector<const Mode*> taken_modes;
     // Never seen together with an angle taken so far.
@@ -830,6 +832,11 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
     }
     const double span = hi - lo;
     if (span < options_.min_angle_diff_rad) continue;
+    if (few_dynamic && std::none_of(taken_modes.begin() + 1, taken_modes.end(), [&](const Mode* m) {
+          return static_cast<int>(m->scans.size()) >= options_.long_seen_scans;
+        })) {
+      continue;
+    }
     // Rare leaf angles never seen together with the door's (placed on its
     // opening side below).
     std::vector<double> rare_headings;

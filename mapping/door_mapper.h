@@ -143,6 +143,15 @@ struct MapperOptions {
   // dynamic line on a wall is registration error, a moved leaf is seen in
   // many scans).
   int min_dynamic_observations = 3;
+  // Or min_dynamic_observations_after_long of them, when another of the
+  // door's angles is seen in at least long_seen_scans scans: a door that
+  // stood at one angle for long, in a room never seen before it opened (a
+  // wall to the mapper), and then moved. random-68's r5: 31 scans at its
+  // first angle, 2 dynamic views at its second, at the end of the log. With
+  // 2 dynamic observations alone, FR079 got two doors whose other angle was
+  // seen in 3 and 1 scans.
+  int min_dynamic_observations_after_long = 2;
+  int long_seen_scans = 10;
   // A door's length is read from the angles seen at least this often (a
   // piece of wall seen a few times past the hinge must not lengthen it).
   int min_length_observations = 5;

@@ -290,6 +290,21 @@ TEST(DoorMapperTest, APersonsTrackInTheFreedSetIsNoLeaf) {
   EXPECT_EQ(MapRandomWorld(39, brief).eval.false_doors, 1);
 }
 
+TEST(DoorMapperTest, ADoorThatStoodLongAtOneAngleNeedsFewerDynamicViewsAtTheNext) {
+  // random-68's r5 opened into a room the robot had not seen: its first
+  // angle is static to the mapper (31 scans of polygon edges). It moved at
+  // the end of the log, and its second angle gives 2 dynamic views.
+  const MappedWorld w = MapRandomWorld(68);
+  EXPECT_EQ(w.eval.missed, 0);
+  EXPECT_EQ(w.eval.false_doors, 0);
+  EXPECT_LE(WorstError(w.eval, &DoorRow::hinge_error_m), 0.05);
+  EXPECT_LE(WorstError(w.eval, &DoorRow::length_error_m), 0.05);
+  EXPECT_LE(w.eval.spurious_occupied_fraction, 0.01);
+  MapperOptions strict;
+  strict.min_dynamic_observations_after_long = strict.min_dynamic_observations;
+  EXPECT_EQ(MapRandomWorld(68, strict).eval.missed, 1);
+}
+
 TEST(DoorMapperTest, TheSecondPassFindsTheDoorsOnePassMissesAndLeavesNoTrace) {
   MapperOptions one;
   one.two_pass = false;
