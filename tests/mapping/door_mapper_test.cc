@@ -214,6 +214,16 @@ double WorstError(const MappingEvaluation& e, double DoorRow::*error) {
   return worst;
 }
 
+// The targets on one world: every detectable door matched, no false
+// door, hinges and lengths within 5 cm, spurious cells at most 1 %.
+void ExpectEveryTarget(const MappingEvaluation& e) {
+  EXPECT_EQ(e.missed, 0);
+  EXPECT_EQ(e.false_doors, 0);
+  EXPECT_LE(WorstError(e, &DoorRow::hinge_error_m), 0.05);
+  EXPECT_LE(WorstError(e, &DoorRow::length_error_m), 0.05);
+  EXPECT_LE(e.spurious_occupied_fraction, 0.01);
+}
+
 TEST(DoorMapperTest, APieceOfWallAtTheHingeIsNotALeafAngle) {
   // Doors seen only open, at two angles, with the wall behind the hinge in
   // view: a leaf-long piece of that wall seen from the hinge is a candidate
@@ -263,11 +273,7 @@ TEST(DoorMapperTest, ADoorSeenClosedFromAfarAndThenOpenIsFoundFromItsFreedCells)
   // dynamic log-odds rose and, when it opened, fell: the freed set lines it.
   const MappedWorld w = MapRandomWorld(59);
   EXPECT_EQ(w.eval.detectable_doors, 4);
-  EXPECT_EQ(w.eval.missed, 0);
-  EXPECT_EQ(w.eval.false_doors, 0);
-  EXPECT_LE(WorstError(w.eval, &DoorRow::hinge_error_m), 0.05);
-  EXPECT_LE(WorstError(w.eval, &DoorRow::length_error_m), 0.05);
-  EXPECT_LE(w.eval.spurious_occupied_fraction, 0.01);
+  ExpectEveryTarget(w.eval);
   MapperOptions without;
   without.dynamic_freed = false;
   const MappedWorld lost = MapRandomWorld(59, without);
@@ -295,11 +301,7 @@ TEST(DoorMapperTest, ADoorThatStoodLongAtOneAngleNeedsFewerDynamicViewsAtTheNext
   // angle is static to the mapper (31 scans of polygon edges). It moved at
   // the end of the log, and its second angle gives 2 dynamic views.
   const MappedWorld w = MapRandomWorld(68);
-  EXPECT_EQ(w.eval.missed, 0);
-  EXPECT_EQ(w.eval.false_doors, 0);
-  EXPECT_LE(WorstError(w.eval, &DoorRow::hinge_error_m), 0.05);
-  EXPECT_LE(WorstError(w.eval, &DoorRow::length_error_m), 0.05);
-  EXPECT_LE(w.eval.spurious_occupied_fraction, 0.01);
+  ExpectEveryTarget(w.eval);
   MapperOptions strict;
   strict.min_dynamic_observations_after_long = strict.min_dynamic_observations;
   EXPECT_EQ(MapRandomWorld(68, strict).eval.missed, 1);
