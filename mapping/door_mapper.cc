@@ -106,8 +106,10 @@ void DoorMapper::UpdateCell(int i, float delta, std::vector<int>* went_low) {
   // A transient cell's own log-odds over its dynamic hits (dynamic_freed):
   // once above high_probability and now below low_probability, the dynamic
   // object that held it has gone; its mean point joins the freed set if it
-  // stood there for a while.
-  if (delta < 0 && !dyn_hits_.empty() && dyn_hits_[i] > 0) {
+  // stood there for a while. (Only transient cells get dynamic hits, and a
+  // cell once transient stays so: the flag in hand spares other cells a
+  // load from dyn_hits_.)
+  if (delta < 0 && (flags_[i] & kTransient) && !dyn_hits_.empty() && dyn_hits_[i] > 0) {
     float& d = dyn_log_odds_[i];
     d = std::max(d + delta, static_cast<float>(-options_.clamp_log_odds));
     if (Prob(d) < options_.low_probability) {
