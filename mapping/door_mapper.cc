@@ -13,7 +13,7 @@
 namespace doornav::mapping {
 namespace {
 
-constexpr uint8_t kTransient = 1, kSeenOccupied = 2, kReported = 4, kCrossed = 8, kDynamicSeenOccupied = 16;
+constexpr uint8_t kTransient = 1, kSeenOccupied = 2, kReported = 4, kCrossed = 8, kDynamicSeenOccupied = 16, kEverLow = 32;
 
 // Visits the cells a segment passes through, from `a`'s cell to `b`'s cell
 // (Amanatides & Woo 1987); `last` says whether b's own cell is visited.
@@ -127,8 +127,9 @@ void DoorMapper::UpdateCell(int i, float delta, std::vector<int>* went_low) {
   if (p > options_.high_probability) {
     flags_[i] |= kSeenOccupied;
     flags_[i] &= ~kReported;
-  } else if (p < options_.low_probability && Prob(before) >= options_.low_probability) {
-    went_low->push_back(i);
+  } else if (p < options_.low_probability) {
+    flags_[i] |= kEverLow;
+    if (Prob(before) >= options_.low_probability) went_low->push_back(i);
   }
 }
 
@@ -551,6 +552,23 @@ double DoorMapper::ClosedScore(const Vec2& hinge, double heading, double length,
   return score;
 }
 
+double DoorMapper::FrameDistance(const Vec2& hinge, double heading, double from_m) const {
+  // Along the closed leaf's line from where its views end: the cells there
+  // were seen free while the door was open (the cell beside a transient one
+  // was low when that one turned transient), the frame's never were.
+  const Vec2 u(std::cos(heading), std::sin(heading));
+  const double step = 0.2 * grid_.resolution();
+  auto ever_low = [&](double s) {
+    const CellIndex c = grid_.WorldToCell(hinge + s * u);
+    return grid_.InBounds(c) && (flags_[grid_.Index(c)] & kEverLow);
+  };
+  if (!ever_low(from_m)) return -1.0;
+  for (double s = from_m + step; s <= from_m + options_.closed_frame_search_m; s += step) {
+    if (!ever_low(s)) return s - 0.5 * step;
+  }
+  return -1.0;  // no frame within reach
+}
+
 bool DoorMapper::LiesOnWall(const LeafCandidate& c) const {
   int on = 0, samples = 0;
   const int r = options_.wall_search_cells;
@@ -849,9 +867,27 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
     // angle weighs the same), in least squares.
     Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
     Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
+    // (A mode's static lines may be polygon edges that bridge the leaf and
+    // the wall face beside it; when their direction disagrees with the
+    // mode's dynamic lines, only the dynamic ones are the leaf: random-120's
+    // r5, 0.13 rad apart, moved the hinge 6 cm.)
+    auto direction = [&](const AtHinge* a) {
+      const LeafCandidate& o = line_of(*a);
+      const bool a_far = (o.a - h0).norm() > (o.b - h0).norm();
+      const Vec2 d = a_far ? Vec2(o.a - o.b) : Vec2(o.b - o.a);
+      return d.normalized();
+    };
     for (const Mode* m : taken_modes) {
-      const double w = 1.0 / m->members.size();
+      bool dynamic_only = false;
+      if (m->dynamic >= options_.min_dynamic_for_fit && m->dynamic < static_cast<int>(m->members.size())) {
+        Vec2 dyn = Vec2::Zero(), stat = Vec2::Zero();
+        for (const AtHinge* a : m->members) (a->dynamic ? dyn : stat) += direction(a);
+        dynamic_only = std::abs(AngleDiff(std::atan2(dyn.y(), dyn.x()), std::atan2(stat.y(), stat.x()))) >
+                       options_.max_static_dynamic_angle_rad;
+      }
+      const double w = 1.0 / (dynamic_only ? m->dynamic : m->members.size());
       for (const AtHinge* a : m->members) {
+        if (dynamic_only && !a->dynamic) continue;
         const LeafCandidate& o = line_of(*a);
         const Vec2 u = (o.b - o.a).normalized();
         const Eigen::Vector2d nrm(-u.y(), u.x());
@@ -949,7 +985,15 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
         const long views = std::count_if(m->members.begin(), m->members.end(),
                                          [](const AtHinge* a) { return a->far_m >= 0; });
         if ((closed_too || !closed) && views >= options_.min_length_observations) {
-          length = std::max(length, length_at(*m));
+          double l = length_at(*m);
+          // Closed, the leaf's last cells before the frame never turn
+          // transient (their neighbourhood holds the frame), so its
+          // dynamic views stop short: it reaches on to the frame.
+          if (closed && options_.closed_frame_search_m > 0 && l > 0) {
+            const double frame = FrameDistance(hinge, d.closed_heading_rad, l - 0.5 * grid_.resolution());
+            if (frame > l) l = frame;
+          }
+          length = std::max(length, l);
         }
       }
     }

@@ -152,6 +152,13 @@ struct MapperOptions {
   // seen in 3 and 1 scans.
   int min_dynamic_observations_after_long = 2;
   int long_seen_scans = 10;
+  // The hinge is fitted to every line of the door's angles; at an angle
+  // whose static lines' mean direction differs from its dynamic lines' by
+  // more than max_static_dynamic_angle_rad (when it has at least
+  // min_dynamic_for_fit dynamic ones), to the dynamic ones only: a polygon
+  // edge from the wall face beside a closed leaf to the leaf is no leaf.
+  int min_dynamic_for_fit = 2;
+  double max_static_dynamic_angle_rad = 0.05;
   // A door's length is read from the angles seen at least this often (a
   // piece of wall seen a few times past the hinge must not lengthen it).
   int min_length_observations = 5;
@@ -163,6 +170,12 @@ struct MapperOptions {
   // between them (random-12's r2 with pose noise: 0.94 m of 1.0).
   double length_group_window_m = 0.06;
   double length_group_fraction = 0.2;
+  // A length read from the closed angle (no open angle seen often enough)
+  // reaches on to the frame: the cells past the views' far end that were
+  // ever seen free, up to closed_frame_search_m beyond it (0: off). The
+  // leaf's last cells before the frame never turn transient, so its dynamic
+  // views stop short (random-82's r4: 0.91 m of 1.0).
+  double closed_frame_search_m = 0.15;
   // Leaves are cut out of the finished grid over their swept sector widened
   // by cut_margin_rad (out to the leaf's length plus a cell) and within
   // cut_distance_m of the leaf at either extreme. At the extreme farther
@@ -306,6 +319,10 @@ class DoorMapper {
                    double* s_hi) const;
   LeafCandidate Observed(const Vec2& a, const Vec2& b, int scan, const Vec2& origin) const;
   double ClosedScore(const Vec2& hinge, double heading, double length, double half_width = 0.0) const;
+  // Distance from the hinge along heading to the first cell past from_m
+  // never seen free (a closed leaf's frame); -1 when there is none within
+  // closed_frame_search_m, or the cell at from_m was never free either.
+  double FrameDistance(const Vec2& hinge, double heading, double from_m) const;
   bool IsWallPiece(const Vec2& near_end, const Vec2& far_end) const;
   bool LiesOnWall(const LeafCandidate& c) const;
   Pose2 Register(const Pose2& guess, const LaserScan& scan) const;

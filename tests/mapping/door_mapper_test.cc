@@ -307,6 +307,28 @@ TEST(DoorMapperTest, ADoorThatStoodLongAtOneAngleNeedsFewerDynamicViewsAtTheNext
   EXPECT_EQ(MapRandomWorld(68, strict).eval.missed, 1);
 }
 
+TEST(DoorMapperTest, ALeafMeasuredOnlyClosedReachesOnToItsFrame) {
+  // random-82's r4 (1.0 m) is seen open in 3 scans only, so its length comes
+  // from its closed angle; there its dynamic views end 0.91 m from the
+  // hinge, where the cells beside the frame stop turning transient.
+  const MappedWorld w = MapRandomWorld(82);
+  ExpectEveryTarget(w.eval);
+  MapperOptions views_only;
+  views_only.closed_frame_search_m = 0.0;
+  EXPECT_GT(WorstError(MapRandomWorld(82, views_only).eval, &DoorRow::length_error_m), 0.05);
+}
+
+TEST(DoorMapperTest, PolygonEdgesAcrossTheWallFaceDoNotPlaceTheHinge) {
+  // random-120's r5, closed in a wall thicker than the leaf: three polygon
+  // edges run from the wall face's corner to the leaf, 0.13 rad off its two
+  // dynamic lines; fitted with them, the hinge slid 6 cm along the open leaf.
+  const MappedWorld w = MapRandomWorld(120);
+  ExpectEveryTarget(w.eval);
+  MapperOptions every_line;
+  every_line.max_static_dynamic_angle_rad = M_PI;
+  EXPECT_GT(WorstError(MapRandomWorld(120, every_line).eval, &DoorRow::hinge_error_m), 0.05);
+}
+
 TEST(DoorMapperTest, TheSecondPassFindsTheDoorsOnePassMissesAndLeavesNoTrace) {
   MapperOptions one;
   one.two_pass = false;
