@@ -823,8 +823,18 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
     // there), then the most often seen. An angle joins when it is never seen
     // together with one already taken and the range stays within the
     // rotation bound.
-    std::sort(modes.begin(), modes.end(),
-              [](const Mode& a, const Mode& b) { return a.members.size() > b.members.size(); });
+    // (Most often seen: in leaf views, wall edges through the hinge only
+    // after them; see MapperOptions::rank_by_leaf_views.)
+    const bool by_leaf = options_.rank_by_leaf_views;
+    auto leaf_views = [&](const Mode& m) {
+      if (!by_leaf) return static_cast<long>(m.members.size());
+      return static_cast<long>(std::count_if(m.members.begin(), m.members.end(),
+                                             [](const AtHinge* a) { return a->far_m >= 0; }));
+    };
+    std::sort(modes.begin(), modes.end(), [&](const Mode& a, const Mode& b) {
+      const long la = leaf_views(a), lb = leaf_views(b);
+      return la != lb ? la > lb : a.members.size() > b.members.size();
+    });
     int most_dynamic = 0;
     for (const Mode& m : modes) most_dynamic = std::max(most_dynamic, m.dynamic);
     std::stable_partition(modes.begin(), modes.end(), [&](const Mode& m) { return m.dynamic == most_dynamic; });

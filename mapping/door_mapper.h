@@ -101,6 +101,16 @@ struct MapperOptions {
   // leaf's own angle in 4 of 40 scans: 0.1 took it and lost the leaf's other
   // angle; no door of 80 random worlds and the CARMEN logs needs more).
   double max_shared_scans = 0.05;
+  // Angles are taken in order (the most dynamic, then the most often seen),
+  // each when never seen together with one already taken. "Most often seen"
+  // counts leaf views first and wall edges through the hinge only after
+  // them: the wall behind the hinge is there whatever the door does. A door
+  // never seen closed, with that wall seen in more scans than the leaf at
+  // its second angle, took the wall instead (which then shares scans with
+  // the leaf's angle): hinges 5-8 cm off and the closed heading 3.1 rad in
+  // random-65, -24, -103 and -120 with pose noise. false: count every
+  // observation alike.
+  bool rank_by_leaf_views = true;
   // Seen-occupied cells that turned free are collected over this many scans,
   // and each group of them (Eq. 1) is lined once none has been added to it
   // for freed_settle_scans (the whole leaf, not its first 0.5 m; a group

@@ -252,6 +252,20 @@ TEST(DoorMapperTest, APieceOfWallAtTheHingeIsNotALeafAngle) {
   EXPECT_GT(WorstError(MapRandomWorld(78, lenient).eval, &DoorRow::hinge_error_m), 0.05);
 }
 
+TEST(DoorMapperTest, TheWallBehindTheHingeComesAfterTheLeafsViews) {
+  // random-65's r4 with pose noise, never seen closed: the wall behind its
+  // hinge, as wall edges through it, is seen in more scans than the leaf at
+  // its second angle, and was taken first; the leaf's angle then shared
+  // scans with it and was dropped, so the wall's heading became the closed
+  // one and the hinge moved toward it.
+  const MappedWorld w = MapRandomWorld(65, WithPoseNoise());
+  ExpectEveryTarget(w.eval);
+  for (const DoorRow& row : w.eval.doors) EXPECT_LE(row.closed_heading_error_rad, 0.1) << row.id;
+  MapperOptions by_count = WithPoseNoise();
+  by_count.rank_by_leaf_views = false;
+  EXPECT_GT(WorstError(MapRandomWorld(65, by_count).eval, &DoorRow::hinge_error_m), 0.05);
+}
+
 TEST(DoorMapperTest, ALeafHalfHiddenInMostViewsIsAsLongAsItsLongestGroupOfViews) {
   // random-12's r2 (1.0 m) with pose noise: most views end at 0.75-0.82 m
   // (the far part hidden), the rest at 0.93-1.01; the upper quartile of all
