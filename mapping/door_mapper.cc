@@ -873,8 +873,9 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
     for (const Mode& m : rare) {
       if (exclusive(m)) rare_headings.push_back(m.heading);
     }
-    // The hinge: the point nearest to every taken observation's line (each
-    // angle weighs the same), in least squares.
+    // The hinge: the point nearest to every taken observation's line, in
+    // least squares, each angle weighing as its line count to the power
+    // angle_weight_exponent.
     Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
     Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
     // (A mode's static lines may be polygon edges that bridge the leaf and
@@ -895,7 +896,8 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
         dynamic_only = std::abs(AngleDiff(std::atan2(dyn.y(), dyn.x()), std::atan2(stat.y(), stat.x()))) >
                        options_.max_static_dynamic_angle_rad;
       }
-      const double w = 1.0 / (dynamic_only ? m->dynamic : m->members.size());
+      const double n_used = dynamic_only ? m->dynamic : m->members.size();
+      const double w = std::pow(n_used, options_.angle_weight_exponent - 1.0);
       for (const AtHinge* a : m->members) {
         if (dynamic_only && !a->dynamic) continue;
         const LeafCandidate& o = line_of(*a);

@@ -266,6 +266,24 @@ TEST(DoorMapperTest, TheWallBehindTheHingeComesAfterTheLeafsViews) {
   EXPECT_GT(WorstError(MapRandomWorld(65, by_count).eval, &DoorRow::hinge_error_m), 0.05);
 }
 
+TEST(DoorMapperTest, AStrayAngleOfTwoViewsBarelyMovesTheHinge) {
+  // random-155's r1: besides its two angles (128 and 216 views) a third of 2
+  // dynamic views, beyond its range, whose lines pass 6 cm from the hinge.
+  // Weighed as much as each of the others, it moved the hinge 5 cm.
+  auto r1_hinge_error = [](const MappedWorld& w) {
+    for (const DoorRow& row : w.eval.doors) {
+      if (row.id == "r1" && !row.found.empty()) return row.hinge_error_m;
+    }
+    return 1.0;
+  };
+  const MappedWorld w = MapRandomWorld(155);
+  ExpectEveryTarget(w.eval);
+  EXPECT_LE(r1_hinge_error(w), 0.02);
+  MapperOptions alike;
+  alike.angle_weight_exponent = 0.0;
+  EXPECT_GT(r1_hinge_error(MapRandomWorld(155, alike)), 0.04);
+}
+
 TEST(DoorMapperTest, ALeafHalfHiddenInMostViewsIsAsLongAsItsLongestGroupOfViews) {
   // random-12's r2 (1.0 m) with pose noise: most views end at 0.75-0.82 m
   // (the far part hidden), the rest at 0.93-1.01; the upper quartile of all
