@@ -168,13 +168,13 @@ struct MapperOptions {
   // min_dynamic_for_fit dynamic ones), to the dynamic ones only: a polygon
   // edge from the wall face beside a closed leaf to the leaf is no leaf.
   int min_dynamic_for_fit = 2;
+  double max_static_dynamic_angle_rad = 0.05;
   // Each angle's lines weigh, together, their count to this power (0: every
   // angle alike, 1: every line alike). A stray angle of 2 dynamic views
   // beyond the range (random-155's r1, its lines 6 cm off the hinge) moved
   // the hinge 5 cm when it weighed as much as the 128 and 216 views of the
   // door's two angles.
   double angle_weight_exponent = 0.5;
-  double max_static_dynamic_angle_rad = 0.05;
   // A door's length is read from the angles seen at least this often (a
   // piece of wall seen a few times past the hinge must not lengthen it).
   int min_length_observations = 5;
@@ -346,7 +346,9 @@ class DoorMapper {
   MapperOptions options_;
   LineExtractor extractor_;
   OccupancyGrid grid_;
-  std::vector<uint8_t> flags_;          // kTransient | kSeenOccupied | kReported
+  // Per cell, door_mapper.cc's kTransient, kSeenOccupied, kReported,
+  // kCrossed, kDynamicSeenOccupied and kEverLow (once below low_probability).
+  std::vector<uint8_t> flags_;
   std::vector<float> sum_x_, sum_y_;    // mean hit point per cell
   std::vector<uint16_t> hits_;
   // The same for the dynamic measurements in transient cells: their own
