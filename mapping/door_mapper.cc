@@ -606,6 +606,7 @@ struct Mode {
   double heading = 0.0;
   int dynamic = 0;
   int free_held_free = 0;
+  int leaf_views = 0;  // members that are leaf lines (not wall edges through the hinge)
 };
 
 size_t SharedScans(const Mode& a, const Mode& b) {
@@ -795,6 +796,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
         sn += std::sin(a->heading);
         m.dynamic += a->dynamic;
         m.free_held_free += a->free_held_free;
+        m.leaf_views += a->far_m >= 0;
         // (A line of the freed set is not seen in the scan that lined it:
         // the leaf stood there before.)
         if (!a->freed) m.scans.push_back(a->scan);
@@ -810,8 +812,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
     modes.erase(std::remove_if(modes.begin(), modes.end(),
                                [&](const Mode& m) {
                                  if (m.dynamic > 0) return false;
-                                 const bool walls_only = std::all_of(m.members.begin(), m.members.end(),
-                                                                     [](const AtHinge* a) { return a->far_m < 0; });
+                                 const bool walls_only = m.leaf_views == 0;
                                  const bool drop = static_cast<int>(m.scans.size()) <
                                                    (walls_only ? options_.min_wall_edge_scans : options_.min_mode_observations);
                                  if (drop && !walls_only) rare.push_back(m);
@@ -826,14 +827,9 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
     // (Most often seen: in leaf views, wall edges through the hinge only
     // after them; see MapperOptions::rank_by_leaf_views.)
     const bool by_leaf = options_.rank_by_leaf_views;
-    auto leaf_views = [&](const Mode& m) {
-      if (!by_leaf) return static_cast<long>(m.members.size());
-      return static_cast<long>(std::count_if(m.members.begin(), m.members.end(),
-                                             [](const AtHinge* a) { return a->far_m >= 0; }));
-    };
     std::sort(modes.begin(), modes.end(), [&](const Mode& a, const Mode& b) {
-      const long la = leaf_views(a), lb = leaf_views(b);
-      return la != lb ? la > lb : a.members.size() > b.members.size();
+      if (by_leaf && a.leaf_views != b.leaf_views) return a.leaf_views > b.leaf_views;
+      return a.members.size() > b.members.size();
     });
     int most_dynamic = 0;
     for (const Mode& m : modes) most_dynamic = std::max(most_dynamic, m.dynamic);
@@ -994,9 +990,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
     for (int closed_too = 0; closed_too < 2 && length == 0.0; ++closed_too) {
       for (const Mode* m : taken_modes) {
         const bool closed = std::abs(AngleDiff(m->heading, d.closed_heading_rad)) < options_.mode_tolerance_rad;
-        const long views = std::count_if(m->members.begin(), m->members.end(),
-                                         [](const AtHinge* a) { return a->far_m >= 0; });
-        if ((closed_too || !closed) && views >= options_.min_length_observations) {
+        if ((closed_too || !closed) && m->leaf_views >= options_.min_length_observations) {
           double l = length_at(*m);
           // Closed, the leaf's last cells before the frame never turn
           // transient (their neighbourhood holds the frame), so its
