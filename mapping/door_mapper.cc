@@ -519,10 +519,22 @@ bool DoorMapper::ExtendAlong(const std::vector<Vec2>& returns, const Vec2& centr
   return *s_lo < lo0 || *s_hi > hi0;
 }
 
+bool DoorMapper::EndsInFree(const Vec2& near_end, const Vec2& far_end) const {
+  // Most cells 0.1-0.3 m past the far end seen free: the leaf was seen to
+  // its end (not hidden behind its frame, nor cut off by the view).
+  const Vec2 u = (far_end - near_end).normalized();
+  int free = 0, cells = 0;
+  for (double s = 0.1; s <= 0.3; s += grid_.resolution(), ++cells) {
+    free += grid_.StateAt(far_end + s * u) == CellState::kFree;
+  }
+  return free * 2 >= cells;
+}
+
 bool DoorMapper::IsWallPiece(const Vec2& near_end, const Vec2& far_end) const {
   // A polygon edge that is a piece of a wall: the wall goes on past its far
   // end, along the edge's line. A leaf ends in free space (the leaf's own
-  // cells may be mapped).
+  // cells may be mapped), or, half hidden behind its frame, in its own
+  // hidden rest (MapperOptions::hidden_leaf_rest).
   const Vec2 u = (far_end - near_end).normalized();
   int occupied = 0, seen = 0;
   for (double s = 0.1; s <= 0.3; s += grid_.resolution()) {
@@ -530,7 +542,27 @@ bool DoorMapper::IsWallPiece(const Vec2& near_end, const Vec2& far_end) const {
     occupied += st == CellState::kOccupied;
     seen += st != CellState::kUnknown;
   }
-  return seen > 0 && occupied * 2 >= seen;
+  if (seen == 0 || occupied * 2 < seen) return false;
+  if (!options_.hidden_leaf_rest) return true;
+  // How far it runs on (one cell that is not occupied is bridged).
+  double run = 0.0;
+  int misses = 0;
+  for (double s = 0.0; s <= options_.leaf_max_m && misses < 2; s += grid_.resolution()) {
+    const bool occupied_here = grid_.StateAt(far_end + s * u) == CellState::kOccupied;
+    misses = occupied_here ? 0 : misses + 1;
+    if (occupied_here) run = s;
+  }
+  if ((far_end - near_end).norm() + run > options_.leaf_max_m) return true;  // longer than a leaf
+  // A wall that ends at a corner: the corner's wall crosses the line there.
+  const Vec2 across(-u.y(), u.x());
+  const Vec2 end = far_end + run * u;
+  for (const double side : {-1.0, 1.0}) {
+    if (grid_.StateAt(end + side * 0.15 * across) == CellState::kOccupied &&
+        grid_.StateAt(end + side * 0.2 * across) == CellState::kOccupied) {
+      return true;
+    }
+  }
+  return false;
 }
 
 double DoorMapper::ClosedScore(const Vec2& hinge, double heading, double length, double half_width) const {
@@ -597,6 +629,7 @@ struct AtHinge {
   int observation;
   bool freed = false;
   bool free_held_free = false;
+  bool ends_in_free = true;  // free cells past its far end (a polygon edge: EndsInFree)
 };
 
 // Observations at one hinge whose headings lie close together: one angle.
@@ -607,6 +640,7 @@ struct Mode {
   int dynamic = 0;
   int free_held_free = 0;
   int leaf_views = 0;  // members that are leaf lines (not wall edges through the hinge)
+  int free_ended = 0;  // leaf views that end in free space
 };
 
 size_t SharedScans(const Mode& a, const Mode& b) {
@@ -756,164 +790,211 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
   for (const Cluster& cluster : clusters) {
     const Vec2 h0 = cluster.centre();
     if (near_door(h0)) continue;
-    // Every observation at this hinge, grouped into angles.
+    // Observations at the hinge, their angles, the angles taken and the
+    // hinge fitted to them; false when they make no door.
     std::vector<AtHinge> at;
-    for (size_t k = 0; k < obs.size(); ++k) {
-      Vec2 far;
-      if (explained[k] || !at_end(obs[k], h0, &far) || !is_leaf(k, far)) continue;
-      at.push_back({std::atan2(far.y() - h0.y(), far.x() - h0.x()), (far - h0).norm(), obs[k].scan, k < n_dynamic,
-                    static_cast<int>(k), k < n_dynamic && obs[k].freed, k < n_dynamic && obs[k].free_held_free});
-    }
-    // Wall edges through the hinge: the wall on either side of it, as an
-    // angle of the leaf when the edge runs on for a leaf's length (a closed
-    // flush door, or the wall behind the hinge: that one is there whatever
-    // the door does, so it is never an angle apart from the others).
-    for (size_t k = 0; k < wall_segments_.size() && options_.use_scan_segments; ++k) {
-      const LeafCandidate& w = wall_segments_[k];
-      const double lw = (w.b - w.a).norm();
-      const Vec2 uw = (w.b - w.a) / lw;
-      const double t = (h0 - w.a).dot(uw);
-      if (t < 0 || t > lw || std::abs(Cross(uw, h0 - w.a)) > options_.flush_tolerance_m) continue;
-      if (lw - t >= options_.leaf_min_m) at.push_back({std::atan2(uw.y(), uw.x()), -1.0, w.scan, false, -1 - int(k)});
-      if (t >= options_.leaf_min_m) at.push_back({std::atan2(-uw.y(), -uw.x()), -1.0, w.scan, false, -1 - int(k)});
-    }
-    if (at.size() < 2) continue;
-    std::sort(at.begin(), at.end(), [](const AtHinge& a, const AtHinge& b) { return a.heading < b.heading; });
     std::vector<Mode> modes;
-    for (size_t k = 0; k < at.size(); ++k) {
-      if (k == 0 || at[k].heading - at[k - 1].heading > options_.mode_tolerance_rad) modes.emplace_back();
-      modes.back().members.push_back(&at[k]);
-    }
-    if (modes.size() > 1 && at.front().heading + 2 * M_PI - at.back().heading <= options_.mode_tolerance_rad) {
-      modes.front().members.insert(modes.front().members.end(), modes.back().members.begin(),
-                                   modes.back().members.end());
-      modes.pop_back();
-    }
-    for (Mode& m : modes) {
-      double cs = 0, sn = 0;
-      for (const AtHinge* a : m.members) {
-        cs += std::cos(a->heading);
-        sn += std::sin(a->heading);
-        m.dynamic += a->dynamic;
-        m.free_held_free += a->free_held_free;
-        m.leaf_views += a->far_m >= 0;
-        // (A line of the freed set is not seen in the scan that lined it:
-        // the leaf stood there before.)
-        if (!a->freed) m.scans.push_back(a->scan);
-      }
-      m.heading = std::atan2(sn, cs);
-      std::sort(m.scans.begin(), m.scans.end());
-      m.scans.erase(std::unique(m.scans.begin(), m.scans.end()), m.scans.end());
-    }
-    // The modes dropped next for too few observations may still be the leaf
-    // (a door that stood at one angle until it swung, seen as a leaf line
-    // once): they widen the swept range the leaf is cut out over.
-    std::vector<Mode> rare;
-    modes.erase(std::remove_if(modes.begin(), modes.end(),
-                               [&](const Mode& m) {
-                                 if (m.dynamic > 0) return false;
-                                 const bool walls_only = m.leaf_views == 0;
-                                 const bool drop = static_cast<int>(m.scans.size()) <
-                                                   (walls_only ? options_.min_wall_edge_scans : options_.min_mode_observations);
-                                 if (drop && !walls_only) rare.push_back(m);
-                                 return drop;
-                               }),
-                modes.end());
-    if (modes.empty()) continue;
-    // The angle with the most dynamic observations first (a door moved
-    // there), then the most often seen. An angle joins when it is never seen
-    // together with one already taken and the range stays within the
-    // rotation bound.
-    // (Most often seen: in leaf views, wall edges through the hinge only
-    // after them; see MapperOptions::rank_by_leaf_views.)
-    const bool by_leaf = options_.rank_by_leaf_views;
-    std::sort(modes.begin(), modes.end(), [&](const Mode& a, const Mode& b) {
-      if (by_leaf && a.leaf_views != b.leaf_views) return a.leaf_views > b.leaf_views;
-      return a.members.size() > b.members.size();
-    });
-    int most_dynamic = 0;
-    for (const Mode& m : modes) most_dynamic = std::max(most_dynamic, m.dynamic);
-    std::stable_partition(modes.begin(), modes.end(), [&](const Mode& m) { return m.dynamic == most_dynamic; });
-    // (Or a line of the freed set whose cells were free, held the leaf and
-    // were free again: a door seen standing at an angle and then gone.)
-    const bool few_dynamic =
-        modes.front().dynamic < options_.min_dynamic_observations && modes.front().free_held_free == 0;
-    if (few_dynamic && modes.front().dynamic < options_.min_dynamic_observations_after_long) continue;
-    const double ref = modes.front().heading;
     std::vector<const Mode*> taken_modes;
-    // Never seen together with an angle taken so far.
-    auto exclusive = [&](const Mode& m) {
-      return std::all_of(taken_modes.begin(), taken_modes.end(), [&](const Mode* t) {
-        const double rarer = static_cast<double>(std::min(m.scans.size(), t->scans.size()));
-        return SharedScans(m, *t) <= options_.max_shared_scans * rarer;
-      });
-    };
-    double lo = 0.0, hi = 0.0;  // relative to ref
-    for (const Mode& m : modes) {
-      const double rel = AngleDiff(m.heading, ref);
-      if (!exclusive(m) || std::max(hi, rel) - std::min(lo, rel) > options_.max_rotation_rad) continue;
-      lo = std::min(lo, rel);
-      hi = std::max(hi, rel);
-      taken_modes.push_back(&m);
-    }
-    const double span = hi - lo;
-    if (span < options_.min_angle_diff_rad) continue;
-    if (few_dynamic && std::none_of(taken_modes.begin() + 1, taken_modes.end(), [&](const Mode* m) {
-          return static_cast<int>(m->scans.size()) >= options_.long_seen_scans;
-        })) {
-      continue;
-    }
-    // Rare leaf angles never seen together with the door's (placed on its
-    // opening side below).
     std::vector<double> rare_headings;
-    for (const Mode& m : rare) {
-      if (exclusive(m)) rare_headings.push_back(m.heading);
-    }
-    // The hinge: the point nearest to every taken observation's line, in
-    // least squares, each angle weighing as its line count to the power
-    // angle_weight_exponent.
-    Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
-    Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
-    // (A mode's static lines may be polygon edges that bridge the leaf and
-    // the wall face beside it; when their direction disagrees with the
-    // mode's dynamic lines, only the dynamic ones are the leaf: random-120's
-    // r5, 0.13 rad apart, moved the hinge 6 cm.)
-    auto direction = [&](const AtHinge* a) {
-      const LeafCandidate& o = line_of(*a);
-      const bool a_far = (o.a - h0).norm() > (o.b - h0).norm();
-      const Vec2 d = a_far ? Vec2(o.a - o.b) : Vec2(o.b - o.a);
-      return d.normalized();
-    };
-    for (const Mode* m : taken_modes) {
-      bool dynamic_only = false;
-      if (m->dynamic >= options_.min_dynamic_for_fit && m->dynamic < static_cast<int>(m->members.size())) {
-        Vec2 dyn = Vec2::Zero(), stat = Vec2::Zero();
-        for (const AtHinge* a : m->members) (a->dynamic ? dyn : stat) += direction(a);
-        dynamic_only = std::abs(AngleDiff(std::atan2(dyn.y(), dyn.x()), std::atan2(stat.y(), stat.x()))) >
-                       options_.max_static_dynamic_angle_rad;
-      }
-      const double n_used = dynamic_only ? m->dynamic : m->members.size();
-      const double w = std::pow(n_used, options_.angle_weight_exponent - 1.0);
-      for (const AtHinge* a : m->members) {
-        if (dynamic_only && !a->dynamic) continue;
-        const LeafCandidate& o = line_of(*a);
-        const Vec2 u = (o.b - o.a).normalized();
-        const Eigen::Vector2d nrm(-u.y(), u.x());
-        A += w * nrm * nrm.transpose();
-        rhs += w * nrm * nrm.dot(o.a);
-      }
-    }
+    double ref = 0.0, lo = 0.0, hi = 0.0, span = 0.0;  // lo, hi: relative to ref
     Vec2 hinge = h0;
-    if (std::abs(A.determinant()) > 1e-9) {
-      const Vec2 fit = A.inverse() * rhs;
-      if ((fit - h0).norm() < options_.hinge_match_m) hinge = fit;
+    auto gather = [&](const Vec2& centre) {
+      // Every observation at this hinge, grouped into angles.
+      at.clear();
+      for (size_t k = 0; k < obs.size(); ++k) {
+        Vec2 far;
+        if (explained[k] || !at_end(obs[k], centre, &far) || !is_leaf(k, far)) continue;
+        const bool dynamic = k < n_dynamic;
+        const Vec2& near_end = far == obs[k].a ? obs[k].b : obs[k].a;
+        at.push_back({std::atan2(far.y() - centre.y(), far.x() - centre.x()), (far - centre).norm(), obs[k].scan, dynamic,
+                      static_cast<int>(k), dynamic && obs[k].freed, dynamic && obs[k].free_held_free,
+                      dynamic || EndsInFree(near_end, far)});
+      }
+      // Wall edges through the hinge: the wall on either side of it, as an
+      // angle of the leaf when the edge runs on for a leaf's length (a closed
+      // flush door, or the wall behind the hinge: that one is there whatever
+      // the door does, so it is never an angle apart from the others).
+      for (size_t k = 0; k < wall_segments_.size() && options_.use_scan_segments; ++k) {
+        const LeafCandidate& w = wall_segments_[k];
+        const double lw = (w.b - w.a).norm();
+        const Vec2 uw = (w.b - w.a) / lw;
+        const double t = (centre - w.a).dot(uw);
+        if (t < 0 || t > lw || std::abs(Cross(uw, centre - w.a)) > options_.flush_tolerance_m) continue;
+        if (lw - t >= options_.leaf_min_m) at.push_back({std::atan2(uw.y(), uw.x()), -1.0, w.scan, false, -1 - int(k)});
+        if (t >= options_.leaf_min_m) at.push_back({std::atan2(-uw.y(), -uw.x()), -1.0, w.scan, false, -1 - int(k)});
+      }
+      if (at.size() < 2) return false;
+      std::sort(at.begin(), at.end(), [](const AtHinge& a, const AtHinge& b) { return a.heading < b.heading; });
+      modes.clear();
+      for (size_t k = 0; k < at.size(); ++k) {
+        if (k == 0 || at[k].heading - at[k - 1].heading > options_.mode_tolerance_rad) modes.emplace_back();
+        modes.back().members.push_back(&at[k]);
+      }
+      if (modes.size() > 1 && at.front().heading + 2 * M_PI - at.back().heading <= options_.mode_tolerance_rad) {
+        modes.front().members.insert(modes.front().members.end(), modes.back().members.begin(),
+                                     modes.back().members.end());
+        modes.pop_back();
+      }
+      for (Mode& m : modes) {
+        double cs = 0, sn = 0;
+        for (const AtHinge* a : m.members) {
+          cs += std::cos(a->heading);
+          sn += std::sin(a->heading);
+          m.dynamic += a->dynamic;
+          m.free_held_free += a->free_held_free;
+          m.leaf_views += a->far_m >= 0;
+          m.free_ended += a->far_m >= 0 && a->ends_in_free;
+          // (A line of the freed set is not seen in the scan that lined it:
+          // the leaf stood there before.)
+          if (!a->freed) m.scans.push_back(a->scan);
+        }
+        m.heading = std::atan2(sn, cs);
+        std::sort(m.scans.begin(), m.scans.end());
+        m.scans.erase(std::unique(m.scans.begin(), m.scans.end()), m.scans.end());
+      }
+      // The modes dropped next for too few observations may still be the leaf
+      // (a door that stood at one angle until it swung, seen as a leaf line
+      // once): they widen the swept range the leaf is cut out over.
+      std::vector<Mode> rare;
+      modes.erase(std::remove_if(modes.begin(), modes.end(),
+                                 [&](const Mode& m) {
+                                   if (m.dynamic > 0) return false;
+                                   const bool walls_only = m.leaf_views == 0;
+                                   const bool drop = static_cast<int>(m.scans.size()) <
+                                                     (walls_only ? options_.min_wall_edge_scans : options_.min_mode_observations);
+                                   if (drop && !walls_only) rare.push_back(m);
+                                   return drop;
+                                 }),
+                  modes.end());
+      if (modes.empty()) return false;
+      // The angle with the most dynamic observations first (a door moved
+      // there), then the most often seen. An angle joins when it is never seen
+      // together with one already taken and the range stays within the
+      // rotation bound.
+      // (Most often seen: in leaf views, wall edges through the hinge only
+      // after them; see MapperOptions::rank_by_leaf_views.)
+      const bool by_leaf = options_.rank_by_leaf_views;
+      std::sort(modes.begin(), modes.end(), [&](const Mode& a, const Mode& b) {
+        if (by_leaf && a.leaf_views != b.leaf_views) return a.leaf_views > b.leaf_views;
+        return a.members.size() > b.members.size();
+      });
+      int most_dynamic = 0;
+      for (const Mode& m : modes) most_dynamic = std::max(most_dynamic, m.dynamic);
+      std::stable_partition(modes.begin(), modes.end(), [&](const Mode& m) { return m.dynamic == most_dynamic; });
+      // (Or a line of the freed set whose cells were free, held the leaf and
+      // were free again: a door seen standing at an angle and then gone.)
+      const bool few_dynamic =
+          modes.front().dynamic < options_.min_dynamic_observations && modes.front().free_held_free == 0;
+      if (few_dynamic && modes.front().dynamic < options_.min_dynamic_observations_after_long) return false;
+      ref = modes.front().heading;
+      taken_modes.clear();
+      // Never seen together with an angle taken so far.
+      auto exclusive = [&](const Mode& m) {
+        return std::all_of(taken_modes.begin(), taken_modes.end(), [&](const Mode* t) {
+          const double rarer = static_cast<double>(std::min(m.scans.size(), t->scans.size()));
+          return SharedScans(m, *t) <= options_.max_shared_scans * rarer;
+        });
+      };
+      lo = hi = 0.0;
+      for (const Mode& m : modes) {
+        const double rel = AngleDiff(m.heading, ref);
+        if (!exclusive(m) || std::max(hi, rel) - std::min(lo, rel) > options_.max_rotation_rad) continue;
+        lo = std::min(lo, rel);
+        hi = std::max(hi, rel);
+        taken_modes.push_back(&m);
+      }
+      span = hi - lo;
+      if (span < options_.min_angle_diff_rad) return false;
+      if (few_dynamic && std::none_of(taken_modes.begin() + 1, taken_modes.end(), [&](const Mode* m) {
+            return static_cast<int>(m->scans.size()) >= options_.long_seen_scans;
+          })) {
+        return false;
+      }
+      // Rare leaf angles never seen together with the door's (placed on its
+      // opening side below).
+      rare_headings.clear();
+      for (const Mode& m : rare) {
+        if (exclusive(m)) rare_headings.push_back(m.heading);
+      }
+      // The hinge: the point nearest to every taken observation's line, in
+      // least squares, each angle weighing as its line count to the power
+      // angle_weight_exponent.
+      Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
+      Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
+      // (A mode's static lines may be polygon edges that bridge the leaf and
+      // the wall face beside it; when their direction disagrees with the
+      // mode's dynamic lines, only the dynamic ones are the leaf: random-120's
+      // r5, 0.13 rad apart, moved the hinge 6 cm.)
+      auto direction = [&](const AtHinge* a) {
+        const LeafCandidate& o = line_of(*a);
+        const bool a_far = (o.a - centre).norm() > (o.b - centre).norm();
+        const Vec2 d = a_far ? Vec2(o.a - o.b) : Vec2(o.b - o.a);
+        return d.normalized();
+      };
+      for (const Mode* m : taken_modes) {
+        bool dynamic_only = false;
+        if (m->dynamic >= options_.min_dynamic_for_fit && m->dynamic < static_cast<int>(m->members.size())) {
+          Vec2 dyn = Vec2::Zero(), stat = Vec2::Zero();
+          for (const AtHinge* a : m->members) (a->dynamic ? dyn : stat) += direction(a);
+          dynamic_only = std::abs(AngleDiff(std::atan2(dyn.y(), dyn.x()), std::atan2(stat.y(), stat.x()))) >
+                         options_.max_static_dynamic_angle_rad;
+        }
+        const double n_used = dynamic_only ? m->dynamic : m->members.size();
+        const double w = std::pow(n_used, options_.angle_weight_exponent - 1.0);
+        for (const AtHinge* a : m->members) {
+          if (dynamic_only && !a->dynamic) continue;
+          const LeafCandidate& o = line_of(*a);
+          const Vec2 u = (o.b - o.a).normalized();
+          const Eigen::Vector2d nrm(-u.y(), u.x());
+          A += w * nrm * nrm.transpose();
+          rhs += w * nrm * nrm.dot(o.a);
+        }
+      }
+      hinge = centre;
+      if (std::abs(A.determinant()) > 1e-9) {
+        const Vec2 fit = A.inverse() * rhs;
+        if ((fit - h0).norm() < options_.hinge_match_m) {
+          hinge = fit;
+        } else if (options_.drop_far_fits) {
+          return false;
+        }
+      }
+      return true;
+    };
+    if (!gather(h0)) continue;
+    // Gathered again at the fitted hinge (the hypothesis is only a seed:
+    // which observations pass near it decides the fit), until it settles.
+    // When the door there is not the same (no door, or other angles taken),
+    // the last fit stands.
+    auto angles = [&] {
+      std::vector<double> headings;
+      for (const Mode* m : taken_modes) headings.push_back(m->heading);
+      return headings;
+    };
+    auto same_angles = [&](const std::vector<double>& a, const std::vector<double>& b) {
+      return a.size() == b.size() && std::all_of(a.begin(), a.end(), [&](double h) {
+               return std::any_of(b.begin(), b.end(), [&](double g) {
+                 return std::abs(AngleDiff(h, g)) <= options_.mode_tolerance_rad;
+               });
+             });
+    };
+    Vec2 centre = h0;
+    for (int k = 0; k < options_.hinge_refits && (hinge - centre).norm() > options_.hinge_settled_m; ++k) {
+      const Vec2 previous = centre;
+      const std::vector<double> door_angles = angles();
+      centre = hinge;
+      if (!gather(centre) || !same_angles(angles(), door_angles)) {
+        gather(previous);
+        break;
+      }
     }
     // The leaf: per angle, the upper quartile of the far ends' distances
     // (the longest views are the least occluded).
-    auto length_at = [&](const Mode& m) {
+    auto length_at = [&](const Mode& m, bool free_ended_only) {
       std::vector<double> far;
       for (const AtHinge* a : m.members) {
         if (a->far_m < 0) continue;  // a wall edge: no length
+        if (free_ended_only && !a->ends_in_free) continue;
         const LeafCandidate& o = obs[a->observation];
         far.push_back(std::max((o.a - hinge).norm(), (o.b - hinge).norm()));
       }
@@ -936,7 +1017,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       return std::max(upper_quartile, *(first + group / 2));
     };
     double longest = 0.0;
-    for (const Mode* m : taken_modes) longest = std::max(longest, length_at(*m));
+    for (const Mode* m : taken_modes) longest = std::max(longest, length_at(*m, false));
     longest = std::clamp(longest, options_.leaf_min_m, options_.leaf_max_m);
     // Which extreme is closed: the one that lines up with the wall.
     const double h_lo = NormalizeAngle(ref + lo), h_hi = NormalizeAngle(ref + hi);
@@ -990,8 +1071,10 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
     for (int closed_too = 0; closed_too < 2 && length == 0.0; ++closed_too) {
       for (const Mode* m : taken_modes) {
         const bool closed = std::abs(AngleDiff(m->heading, d.closed_heading_rad)) < options_.mode_tolerance_rad;
-        if ((closed_too || !closed) && m->leaf_views >= options_.min_length_observations) {
-          double l = length_at(*m);
+        const bool free_ended_only = !closed && options_.length_from_free_ends;
+        const int views = free_ended_only ? m->free_ended : m->leaf_views;
+        if ((closed_too || !closed) && views >= options_.min_length_observations) {
+          double l = length_at(*m, free_ended_only);
           // Closed, the leaf's last cells before the frame never turn
           // transient (their neighbourhood holds the frame), so its
           // dynamic views stop short: it reaches on to the frame.

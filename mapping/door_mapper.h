@@ -75,6 +75,20 @@ struct MapperOptions {
   // hypotheses closer than hinge_match_m are one hinge.
   double hinge_search_m = 0.3;
   double hinge_match_m = 0.15;
+  // A hypothesis only seeds its door: the observations that pass near it
+  // are fitted, and they are gathered again at the fitted hinge, up to
+  // hinge_refits times, until it moves less than hinge_settled_m (0: the
+  // seed's alone). A piece of leaf 7 cm off the line seeded random-40's r2
+  // 16 cm off the hinge with pose noise, and only the wall edges on that
+  // side passed near it: hinge 9.6 cm off.
+  int hinge_refits = 3;
+  double hinge_settled_m = 0.005;
+  // When the observations gathered at a hypothesis fit a hinge farther than
+  // hinge_match_m from it, they do not meet there: no door is made from it
+  // (false: the hypothesis itself is the hinge). random-139's r4 turns 0.32
+  // rad, too little to tell; seen from a hypothesis 19 cm along its leaf the
+  // turn looked like 0.40 rad, and it became a false door with pose noise.
+  bool drop_far_fits = true;
   // An observation belongs to a hinge when its line passes this close to it;
   // a polygon edge longer than a leaf (a wall, with a closed flush door in
   // it) when it passes this close.
@@ -139,6 +153,17 @@ struct MapperOptions {
   // the robot had never seen gives no dynamic points at its new angle. Every
   // door still needs a dynamic candidate at one of its angles.
   bool use_scan_segments = true;
+  // A leaf-long polygon edge at a hinge is a piece of wall when the wall
+  // runs on past its far end (occupied cells 0.1-0.3 m on, along the edge's
+  // own line). A leaf half hidden behind its frame is seen short of its free
+  // end too, and its hidden rest lies there, occupied when the leaf stood
+  // long. So such an edge is still a leaf when the occupied cells stop
+  // within leaf_max_m of its near end, unless a wall crosses the line where
+  // they stop (a wall ending at a corner; 0.15 and 0.2 m to one side
+  // occupied). random-190's r2 (0.9 m), seen open over 0.51-0.67 m in 5 of
+  // its 6 views there, lost them to the wall test and was missed. false:
+  // the wall test alone.
+  bool hidden_leaf_rest = true;
   // Boards' thickness: an observed face is moved by half of it away from the
   // sensor, so that leaf lines run through the middle of the leaf, where its
   // hinge axis is.
@@ -186,6 +211,16 @@ struct MapperOptions {
   // between them (random-12's r2 with pose noise: 0.94 m of 1.0).
   double length_group_window_m = 0.06;
   double length_group_fraction = 0.2;
+  // An open angle's length is read only from its views that end in free
+  // space (most cells 0.1-0.3 m past the far end seen free; dynamic views
+  // always count): a leaf half hidden behind its frame, or cut off by the
+  // view, ends in its own hidden rest or in cells never seen. An angle left
+  // with fewer than min_length_observations such views gives no length, and
+  // the closed angle's is used. random-190's r2: 5 of its 6 open views end
+  // 0.51-0.67 m out of 0.9 m, and its length came out 0.64 m; random-82's r4
+  // with pose noise (draw 2): 6 static views of a half-hidden leaf, 0.23 m
+  // short. false: every view.
+  bool length_from_free_ends = true;
   // A length read from the closed angle (no open angle seen often enough)
   // reaches on to the frame: the cells past the views' far end that were
   // ever seen free, up to closed_frame_search_m beyond it (0: off). The
@@ -340,6 +375,8 @@ class DoorMapper {
   // closed_frame_search_m, or the cell at from_m was never free either.
   double FrameDistance(const Vec2& hinge, double heading, double from_m) const;
   bool IsWallPiece(const Vec2& near_end, const Vec2& far_end) const;
+  // Whether the cells just past far_end, along the line from near_end, were seen free.
+  bool EndsInFree(const Vec2& near_end, const Vec2& far_end) const;
   bool LiesOnWall(const LeafCandidate& c) const;
   Pose2 Register(const Pose2& guess, const LaserScan& scan) const;
 

@@ -247,8 +247,11 @@ TEST(DoorMapperTest, APieceOfWallAtTheHingeIsNotALeafAngle) {
       EXPECT_LE(row.closed_heading_error_rad, 0.3) << seed << " " << row.id;
     }
   }
+  // (With the hidden rest of leaves read as leaf views, the hinge stays
+  // within 1 cm even so: the rule is checked with the wall test alone.)
   MapperOptions lenient;
   lenient.max_shared_scans = 0.1;
+  lenient.hidden_leaf_rest = false;
   EXPECT_GT(WorstError(MapRandomWorld(78, lenient).eval, &DoorRow::hinge_error_m), 0.05);
 }
 
@@ -284,6 +287,58 @@ TEST(DoorMapperTest, AStrayAngleOfTwoViewsBarelyMovesTheHinge) {
   EXPECT_GT(r1_hinge_error(MapRandomWorld(155, alike)), 0.04);
 }
 
+TEST(DoorMapperTest, TheHiddenRestOfALeafIsNoWallAndGivesNoLength) {
+  // random-190's r2 (0.9 m) stood open, seen over 0.51-0.67 m in 5 of its 6
+  // views there, the rest hidden behind its frame and mapped occupied.
+  auto r2 = [](const MappedWorld& w) {
+    for (const DoorRow& row : w.eval.doors) {
+      if (row.id == "r2") return row;
+    }
+    ADD_FAILURE() << "random-190 has no r2";
+    return DoorRow{};
+  };
+  const MappedWorld w = MapRandomWorld(190);
+  ExpectEveryTarget(w.eval);
+  EXPECT_FALSE(r2(w).found.empty());
+  // Taken for a piece of wall (the wall test alone), those views leave the
+  // door one angle: missed.
+  MapperOptions wall_test;
+  wall_test.hidden_leaf_rest = false;
+  EXPECT_TRUE(r2(MapRandomWorld(190, wall_test)).found.empty());
+  // Read for its length, they make it 0.64 m.
+  MapperOptions every_view;
+  every_view.length_from_free_ends = false;
+  const DoorRow short_leaf = r2(MapRandomWorld(190, every_view));
+  ASSERT_FALSE(short_leaf.found.empty());
+  EXPECT_GT(short_leaf.length_error_m, 0.2);
+}
+
+TEST(DoorMapperTest, TheHingeIsFittedToTheObservationsNearTheFittedHinge) {
+  // random-40's r2 with pose noise (draw 3): a piece of its closed leaf 7 cm
+  // off the line seeds the hypothesis 16 cm off the hinge, and only the
+  // wall edges on that side of the wall pass near the seed.
+  MapperOptions noisy = WithPoseNoise();
+  noisy.seed = 3;
+  const MappedWorld w = MapRandomWorld(40, noisy);
+  ExpectEveryTarget(w.eval);
+  MapperOptions seed_only = noisy;
+  seed_only.hinge_refits = 0;
+  EXPECT_GT(WorstError(MapRandomWorld(40, seed_only).eval, &DoorRow::hinge_error_m), 0.08);
+}
+
+TEST(DoorMapperTest, AHypothesisItsObservationsDoNotMeetAtMakesNoDoor) {
+  // random-139's r4 turns 0.32 rad, too little to tell from a board that
+  // stood still. With pose noise, from a hypothesis 19 cm along its leaf the
+  // turn looked like 0.40 rad, and the views gathered there fit a hinge
+  // farther off than hinge_match_m.
+  const MappedWorld w = MapRandomWorld(139, WithPoseNoise());
+  EXPECT_EQ(w.eval.false_doors, 0);
+  EXPECT_EQ(w.eval.missed, 0);
+  MapperOptions keep = WithPoseNoise();
+  keep.drop_far_fits = false;
+  EXPECT_EQ(MapRandomWorld(139, keep).eval.false_doors, 1);
+}
+
 TEST(DoorMapperTest, ALeafHalfHiddenInMostViewsIsAsLongAsItsLongestGroupOfViews) {
   // random-12's r2 (1.0 m) with pose noise: most views end at 0.75-0.82 m
   // (the far part hidden), the rest at 0.93-1.01; the upper quartile of all
@@ -292,8 +347,11 @@ TEST(DoorMapperTest, ALeafHalfHiddenInMostViewsIsAsLongAsItsLongestGroupOfViews)
   EXPECT_EQ(w.eval.missed, 0);
   EXPECT_EQ(w.eval.false_doors, 0);
   EXPECT_LE(WorstError(w.eval, &DoorRow::length_error_m), 0.05);
+  // (With the hidden rest of leaves read as leaf views, the quartile is
+  // 0.040 m off: the rule is checked with the wall test alone.)
   MapperOptions quartile = WithPoseNoise();
   quartile.length_group_fraction = 0.0;
+  quartile.hidden_leaf_rest = false;
   EXPECT_GT(WorstError(MapRandomWorld(12, quartile).eval, &DoorRow::length_error_m), 0.05);
 }
 
@@ -356,8 +414,11 @@ TEST(DoorMapperTest, PolygonEdgesAcrossTheWallFaceDoNotPlaceTheHinge) {
   // dynamic lines; fitted with them, the hinge slid 6 cm along the open leaf.
   const MappedWorld w = MapRandomWorld(120);
   ExpectEveryTarget(w.eval);
+  // (With the hidden rest of leaves read as leaf views, every line puts it
+  // 0.027 m off: the rule is checked with the wall test alone.)
   MapperOptions every_line;
   every_line.max_static_dynamic_angle_rad = M_PI;
+  every_line.hidden_leaf_rest = false;
   EXPECT_GT(WorstError(MapRandomWorld(120, every_line).eval, &DoorRow::hinge_error_m), 0.05);
 }
 
