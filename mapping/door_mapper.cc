@@ -903,6 +903,70 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
         hi = std::max(hi, rel);
         taken_modes.push_back(&m);
       }
+      // Seen together with an angle taken before it, a static angle is left
+      // out; but the taken one may be the structure and it the leaf. Of the
+      // two, the one with which the door lines up with its wall the better
+      // stays (MapperOptions::swap_by_closed_score).
+      if (options_.swap_by_closed_score) {
+        // The range of a set of angles, relative to ref.
+        auto range_of = [&](const std::vector<const Mode*>& set, double* l, double* h) {
+          *l = *h = 0.0;
+          for (const Mode* t : set) {
+            const double rel = AngleDiff(t->heading, ref);
+            *l = std::min(*l, rel);
+            *h = std::max(*h, rel);
+          }
+        };
+        // The leaf's length for the score: the first angle's upper quartile.
+        std::vector<double> far;
+        for (const AtHinge* a : modes.front().members) {
+          if (a->far_m >= 0) far.push_back(a->far_m);
+        }
+        std::sort(far.begin(), far.end());
+        const double length = std::clamp(far.empty() ? options_.leaf_min_m : far[far.size() * 3 / 4],
+                                         options_.leaf_min_m, options_.leaf_max_m);
+        const double band = 0.5 * grid_.resolution();
+        // The best closed score at the set's extremes or beyond them.
+        auto closed_fit = [&](const std::vector<const Mode*>& set) {
+          double l, h;
+          range_of(set, &l, &h);
+          double score = std::max(ClosedScore(centre, NormalizeAngle(ref + l), length, band),
+                                  ClosedScore(centre, NormalizeAngle(ref + h), length, band));
+          for (double a = options_.min_angle_diff_rad / 2; a + h - l <= options_.max_rotation_rad; a += 0.02) {
+            score = std::max({score, ClosedScore(centre, NormalizeAngle(ref + l - a), length, band),
+                              ClosedScore(centre, NormalizeAngle(ref + h + a), length, band)});
+          }
+          return score;
+        };
+        auto shares = [&](const Mode& m, const Mode& t) {
+          const double rarer = static_cast<double>(std::min(m.scans.size(), t.scans.size()));
+          return SharedScans(m, t) > options_.max_shared_scans * rarer;
+        };
+        double current = -1.0;  // the taken set's closed_fit, once needed
+        for (const Mode& m : modes) {
+          if (m.dynamic > 0 || std::find(taken_modes.begin(), taken_modes.end(), &m) != taken_modes.end()) continue;
+          std::vector<const Mode*> conflicts;
+          for (const Mode* t : taken_modes) {
+            if (shares(m, *t)) conflicts.push_back(t);
+          }
+          if (conflicts.size() != 1 || conflicts[0] == taken_modes.front() || conflicts[0]->dynamic > 0) continue;
+          std::vector<const Mode*> alt;
+          for (const Mode* t : taken_modes) {
+            if (t != conflicts[0]) alt.push_back(t);
+          }
+          alt.push_back(&m);
+          double l, h;
+          range_of(alt, &l, &h);
+          if (h - l > options_.max_rotation_rad || h - l < options_.min_angle_diff_rad) continue;
+          if (current < 0) current = closed_fit(taken_modes);
+          const double score = closed_fit(alt);
+          if (score >= current + options_.closed_score_margin) {
+            taken_modes = alt;
+            current = score;
+          }
+        }
+        range_of(taken_modes, &lo, &hi);
+      }
       span = hi - lo;
       if (span < options_.min_angle_diff_rad) return false;
       if (few_dynamic && std::none_of(taken_modes.begin() + 1, taken_modes.end(), [&](const Mode* m) {

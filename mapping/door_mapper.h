@@ -125,6 +125,16 @@ struct MapperOptions {
   // random-65, -24, -103 and -120 with pose noise. false: count every
   // observation alike.
   bool rank_by_leaf_views = true;
+  // A static angle seen together with one taken before it (not the first)
+  // is left out, but the taken one may be the structure and the left-out one
+  // the leaf: the wall behind random-191's r1, hinged 1 m from the
+  // corridor's end, is a leaf-long polygon edge seen in 111 scans, more than
+  // the leaf's second angle, and became the closed angle (hinge 7 cm off).
+  // When the swapped set (within the rotation bound) lines up with the wall
+  // (DoorMapper::ClosedScore at its extremes or beyond them, from the
+  // hypothesis, with the first angle's length) by closed_score_margin more
+  // than the taken one, the two are swapped. false: the first taken stays.
+  bool swap_by_closed_score = true;
   // Seen-occupied cells that turned free are collected over this many scans,
   // and each group of them (Eq. 1) is lined once none has been added to it
   // for freed_settle_scans (the whole leaf, not its first 0.5 m; a group

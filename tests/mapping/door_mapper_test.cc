@@ -247,11 +247,13 @@ TEST(DoorMapperTest, APieceOfWallAtTheHingeIsNotALeafAngle) {
       EXPECT_LE(row.closed_heading_error_rad, 0.3) << seed << " " << row.id;
     }
   }
-  // (With the hidden rest of leaves read as leaf views, the hinge stays
-  // within 1 cm even so: the rule is checked with the wall test alone.)
+  // (With the hidden rest of leaves read as leaf views, or with the swap of
+  // angles seen together, the hinge stays within 1 cm even so: the rule is
+  // checked with both off.)
   MapperOptions lenient;
   lenient.max_shared_scans = 0.1;
   lenient.hidden_leaf_rest = false;
+  lenient.swap_by_closed_score = false;
   EXPECT_GT(WorstError(MapRandomWorld(78, lenient).eval, &DoorRow::hinge_error_m), 0.05);
 }
 
@@ -264,9 +266,29 @@ TEST(DoorMapperTest, TheWallBehindTheHingeComesAfterTheLeafsViews) {
   const MappedWorld w = MapRandomWorld(65, WithPoseNoise());
   ExpectEveryTarget(w.eval);
   for (const DoorRow& row : w.eval.doors) EXPECT_LE(row.closed_heading_error_rad, 0.1) << row.id;
+  // (Swapping an angle for one seen together with it when the door then
+  // lines up with its wall, alone, also mends it: it is off here too.)
   MapperOptions by_count = WithPoseNoise();
   by_count.rank_by_leaf_views = false;
+  by_count.swap_by_closed_score = false;
   EXPECT_GT(WorstError(MapRandomWorld(65, by_count).eval, &DoorRow::hinge_error_m), 0.05);
+}
+
+TEST(DoorMapperTest, OfTwoAnglesSeenTogetherTheOneThatLinesUpTheDoorIsTheLeaf) {
+  // random-191's r1 is hinged 1 m from the corridor's end and never seen
+  // closed: the wall behind its hinge is a leaf-long polygon edge, seen in
+  // more scans than the leaf's second angle and together with it. Taken
+  // first, it became the closed angle, 3.1 rad off, and moved the hinge.
+  const MappedWorld w = MapRandomWorld(191);
+  ExpectEveryTarget(w.eval);
+  for (const DoorRow& row : w.eval.doors) {
+    if (!row.found.empty()) {
+      EXPECT_LE(row.closed_heading_error_rad, 0.1) << row.id;
+    }
+  }
+  MapperOptions first_stays;
+  first_stays.swap_by_closed_score = false;
+  EXPECT_GT(WorstError(MapRandomWorld(191, first_stays).eval, &DoorRow::hinge_error_m), 0.05);
 }
 
 TEST(DoorMapperTest, AStrayAngleOfTwoViewsBarelyMovesTheHinge) {
