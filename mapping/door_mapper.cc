@@ -584,6 +584,49 @@ double DoorMapper::ClosedScore(const Vec2& hinge, double heading, double length,
   return score;
 }
 
+DoorMapper::ClosedFit DoorMapper::FitClosed(const Vec2& hinge, double ref, double lo, double hi,
+                                             double length) const {
+  // Scored over a band a cell wide across the line: a wall that straddles
+  // two rows of cells, as real walls do, may be occupied in either, and the
+  // line alone missed it (with the grid half a cell off the simulated
+  // walls, 81 of 160 doors came out with the wrong closed heading, and 13
+  // of 40 worlds with a length > 5 cm off; with the band 2 and 1).
+  const double band = 0.5 * grid_.resolution();
+  const double span = hi - lo;
+  const double h_lo = NormalizeAngle(ref + lo), h_hi = NormalizeAngle(ref + hi);
+  const double s_lo = ClosedScore(hinge, h_lo, length, band), s_hi = ClosedScore(hinge, h_hi, length, band);
+  ClosedFit c;
+  if (s_lo >= s_hi) {
+    c = {h_lo, 0.0, span};  // opens counter-clockwise
+  } else {
+    c = {h_hi, -span, 0.0};  // opens clockwise
+  }
+  c.best_score = std::max(s_lo, s_hi);
+  // A door never seen closed: neither extreme lines up with the wall, a
+  // heading beyond one of them does (within the rotation bound). That is
+  // the closed heading, and the observed range starts past it.
+  double best = c.best_score + options_.closed_score_margin;
+  for (double a = options_.min_angle_diff_rad / 2; a + span <= options_.max_rotation_rad; a += 0.02) {
+    const double beyond_lo = NormalizeAngle(ref + lo - a), beyond_hi = NormalizeAngle(ref + hi + a);
+    const double score_lo = ClosedScore(hinge, beyond_lo, length, band);
+    const double score_hi = ClosedScore(hinge, beyond_hi, length, band);
+    c.best_score = std::max({c.best_score, score_lo, score_hi});
+    if (score_lo > best) {
+      best = score_lo;
+      c.heading = beyond_lo;
+      c.opening_min = a;
+      c.opening_max = a + span;
+    }
+    if (score_hi > best) {
+      best = score_hi;
+      c.heading = beyond_hi;
+      c.opening_min = -(a + span);
+      c.opening_max = -a;
+    }
+  }
+  return c;
+}
+
 double DoorMapper::FrameDistance(const Vec2& hinge, double heading, double from_m) const {
   // Along the closed leaf's line from where its views end: the cells there
   // were seen free while the door was open (the cell beside a transient one
@@ -925,18 +968,11 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
         std::sort(far.begin(), far.end());
         const double length = std::clamp(far.empty() ? options_.leaf_min_m : far[far.size() * 3 / 4],
                                          options_.leaf_min_m, options_.leaf_max_m);
-        const double band = 0.5 * grid_.resolution();
         // The best closed score at the set's extremes or beyond them.
         auto closed_fit = [&](const std::vector<const Mode*>& set) {
           double l, h;
           range_of(set, &l, &h);
-          double score = std::max(ClosedScore(centre, NormalizeAngle(ref + l), length, band),
-                                  ClosedScore(centre, NormalizeAngle(ref + h), length, band));
-          for (double a = options_.min_angle_diff_rad / 2; a + h - l <= options_.max_rotation_rad; a += 0.02) {
-            score = std::max({score, ClosedScore(centre, NormalizeAngle(ref + l - a), length, band),
-                              ClosedScore(centre, NormalizeAngle(ref + h + a), length, band)});
-          }
-          return score;
+          return FitClosed(centre, ref, l, h, length).best_score;
         };
         auto shares = [&](const Mode& m, const Mode& t) {
           const double rarer = static_cast<double>(std::min(m.scans.size(), t.scans.size()));
@@ -1083,48 +1119,15 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
     double longest = 0.0;
     for (const Mode* m : taken_modes) longest = std::max(longest, length_at(*m, false));
     longest = std::clamp(longest, options_.leaf_min_m, options_.leaf_max_m);
-    // Which extreme is closed: the one that lines up with the wall.
-    const double h_lo = NormalizeAngle(ref + lo), h_hi = NormalizeAngle(ref + hi);
     if (near_door(hinge)) continue;
     Door d;
     d.hinge = hinge;
-    // Scored over a band a cell wide across the line: a wall that straddles
-    // two rows of cells, as real walls do, may be occupied in either, and the
-    // line alone missed it (with the grid half a cell off the simulated
-    // walls, 81 of 160 doors came out with the wrong closed heading, and 13
-    // of 40 worlds with a length > 5 cm off; with the band 2 and 1).
-    const double band = 0.5 * grid_.resolution();
-    const double s_lo = ClosedScore(hinge, h_lo, longest, band), s_hi = ClosedScore(hinge, h_hi, longest, band);
-    if (s_lo >= s_hi) {
-      d.closed_heading_rad = h_lo;  // opens counter-clockwise
-      d.opening_min_rad = 0.0;
-      d.opening_max_rad = span;
-    } else {
-      d.closed_heading_rad = h_hi;  // opens clockwise
-      d.opening_min_rad = -span;
-      d.opening_max_rad = 0.0;
-    }
-    // A door never seen closed: neither extreme lines up with the wall, a
-    // heading beyond one of them does (within the rotation bound). That is
-    // the closed heading, and the observed range starts past it.
-    double best = std::max(s_lo, s_hi) + options_.closed_score_margin;
-    for (double a = options_.min_angle_diff_rad / 2; a + span <= options_.max_rotation_rad; a += 0.02) {
-      const double beyond_lo = NormalizeAngle(ref + lo - a), beyond_hi = NormalizeAngle(ref + hi + a);
-      const double score_lo = ClosedScore(hinge, beyond_lo, longest, band);
-      const double score_hi = ClosedScore(hinge, beyond_hi, longest, band);
-      if (score_lo > best) {
-        best = score_lo;
-        d.closed_heading_rad = beyond_lo;
-        d.opening_min_rad = a;
-        d.opening_max_rad = a + span;
-      }
-      if (score_hi > best) {
-        best = score_hi;
-        d.closed_heading_rad = beyond_hi;
-        d.opening_min_rad = -(a + span);
-        d.opening_max_rad = -a;
-      }
-    }
+    // Which extreme is closed: the one that lines up with the wall (or one
+    // beyond the range).
+    const ClosedFit closed_fit = FitClosed(hinge, ref, lo, hi, longest);
+    d.closed_heading_rad = closed_fit.heading;
+    d.opening_min_rad = closed_fit.opening_min;
+    d.opening_max_rad = closed_fit.opening_max;
     // The length: per open angle seen often enough (min_length_observations
     // leaf views), the upper quartile of the far ends' distances (the
     // longest views are the least occluded); the longest angle's. Open, the

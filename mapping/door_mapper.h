@@ -380,6 +380,16 @@ class DoorMapper {
                    double* s_hi) const;
   LeafCandidate Observed(const Vec2& a, const Vec2& b, int scan, const Vec2& origin) const;
   double ClosedScore(const Vec2& hinge, double heading, double length, double half_width = 0.0) const;
+  // A door's closed heading, and its range relative to it, from the range
+  // observed about the hinge, [ref + lo, ref + hi]: the extreme that lines
+  // up with the wall better, or a heading beyond one (within the rotation
+  // bound) that lines up with it by closed_score_margin more.
+  struct ClosedFit {
+    double heading = 0.0;
+    double opening_min = 0.0, opening_max = 0.0;
+    double best_score = 0.0;  // the best ClosedScore at the extremes or beyond them
+  };
+  ClosedFit FitClosed(const Vec2& hinge, double ref, double lo, double hi, double length) const;
   // Distance from the hinge along heading to the first cell past from_m
   // never seen free (a closed leaf's frame); -1 when there is none within
   // closed_frame_search_m, or the cell at from_m was never free either.
