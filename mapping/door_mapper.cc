@@ -931,12 +931,14 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       if (few_dynamic && modes.front().dynamic < options_.min_dynamic_observations_after_long) return false;
       ref = modes.front().heading;
       taken_modes.clear();
+      // Seen together: in more than max_shared_scans of the rarer one's scans.
+      auto shares = [&](const Mode& m, const Mode& t) {
+        const double rarer = static_cast<double>(std::min(m.scans.size(), t.scans.size()));
+        return SharedScans(m, t) > options_.max_shared_scans * rarer;
+      };
       // Never seen together with an angle taken so far.
       auto exclusive = [&](const Mode& m) {
-        return std::all_of(taken_modes.begin(), taken_modes.end(), [&](const Mode* t) {
-          const double rarer = static_cast<double>(std::min(m.scans.size(), t->scans.size()));
-          return SharedScans(m, *t) <= options_.max_shared_scans * rarer;
-        });
+        return std::none_of(taken_modes.begin(), taken_modes.end(), [&](const Mode* t) { return shares(m, *t); });
       };
       lo = hi = 0.0;
       for (const Mode& m : modes) {
@@ -973,10 +975,6 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
           double l, h;
           range_of(set, &l, &h);
           return FitClosed(centre, ref, l, h, length).best_score;
-        };
-        auto shares = [&](const Mode& m, const Mode& t) {
-          const double rarer = static_cast<double>(std::min(m.scans.size(), t.scans.size()));
-          return SharedScans(m, t) > options_.max_shared_scans * rarer;
         };
         double current = -1.0;  // the taken set's closed_fit, once needed
         for (const Mode& m : modes) {
