@@ -214,6 +214,15 @@ double WorstError(const MappingEvaluation& e, double DoorRow::*error) {
   return worst;
 }
 
+// The row of the true door `id`.
+DoorRow RowOf(const MappingEvaluation& e, const std::string& id) {
+  for (const DoorRow& row : e.doors) {
+    if (row.id == id) return row;
+  }
+  ADD_FAILURE() << "no door " << id;
+  return DoorRow{};
+}
+
 // The targets on one world: every detectable door matched, no false
 // door, hinges and lengths within 5 cm, spurious cells at most 1 %.
 void ExpectEveryTarget(const MappingEvaluation& e) {
@@ -296,10 +305,8 @@ TEST(DoorMapperTest, AStrayAngleOfTwoViewsBarelyMovesTheHinge) {
   // dynamic views, beyond its range, whose lines pass 6 cm from the hinge.
   // Weighed as much as each of the others, it moved the hinge 5 cm.
   auto r1_hinge_error = [](const MappedWorld& w) {
-    for (const DoorRow& row : w.eval.doors) {
-      if (row.id == "r1" && !row.found.empty()) return row.hinge_error_m;
-    }
-    return 1.0;
+    const DoorRow r1 = RowOf(w.eval, "r1");
+    return r1.found.empty() ? 1.0 : r1.hinge_error_m;
   };
   const MappedWorld w = MapRandomWorld(155);
   ExpectEveryTarget(w.eval);
@@ -312,13 +319,7 @@ TEST(DoorMapperTest, AStrayAngleOfTwoViewsBarelyMovesTheHinge) {
 TEST(DoorMapperTest, TheHiddenRestOfALeafIsNoWallAndGivesNoLength) {
   // random-190's r2 (0.9 m) stood open, seen over 0.51-0.67 m in 5 of its 6
   // views there, the rest hidden behind its frame and mapped occupied.
-  auto r2 = [](const MappedWorld& w) {
-    for (const DoorRow& row : w.eval.doors) {
-      if (row.id == "r2") return row;
-    }
-    ADD_FAILURE() << "random-190 has no r2";
-    return DoorRow{};
-  };
+  auto r2 = [](const MappedWorld& w) { return RowOf(w.eval, "r2"); };
   const MappedWorld w = MapRandomWorld(190);
   ExpectEveryTarget(w.eval);
   EXPECT_FALSE(r2(w).found.empty());
