@@ -82,6 +82,7 @@ DoorMapper::DoorMapper(const Vec2& min_corner, const Vec2& max_corner, const Map
   sum_x_.assign(n, 0.0f);
   sum_y_.assign(n, 0.0f);
   hits_.assign(n, 0);
+  crossings_.assign(n, 0);
   if (options.dynamic_freed) {
     dyn_log_odds_.assign(n, 0.0f);
     dyn_sum_x_.assign(n, 0.0f);
@@ -102,7 +103,10 @@ void DoorMapper::UpdateCell(int i, float delta, std::vector<int>* went_low) {
   const float after = std::clamp(before + delta, static_cast<float>(-options_.clamp_log_odds),
                                  static_cast<float>(options_.clamp_log_odds));
   grid_.set_log_odds(i, after);
-  if (delta < 0) flags_[i] |= kCrossed;
+  if (delta < 0) {
+    flags_[i] |= kCrossed;
+    ++crossings_[i];
+  }
   // A transient cell's own log-odds over its dynamic hits (dynamic_freed):
   // once above high_probability and now below low_probability, the dynamic
   // object that held it has gone; its mean point joins the freed set if it
@@ -398,6 +402,7 @@ void DoorMapper::StartSecondPass() {
   std::fill(sum_x_.begin(), sum_x_.end(), 0.0f);
   std::fill(sum_y_.begin(), sum_y_.end(), 0.0f);
   std::fill(hits_.begin(), hits_.end(), 0);
+  std::fill(crossings_.begin(), crossings_.end(), 0);
   std::fill(dyn_log_odds_.begin(), dyn_log_odds_.end(), 0.0f);
   std::fill(dyn_sum_x_.begin(), dyn_sum_x_.end(), 0.0f);
   std::fill(dyn_sum_y_.begin(), dyn_sum_y_.end(), 0.0f);
@@ -1211,6 +1216,17 @@ DoorMap DoorMapper::Finish() const {
           for (int dx = -1; dx <= 1; ++dx) most = std::max<int>(most, hits_[i + dy * grid_.width() + dx]);
         }
         if (hits_[i] < options_.stray_hit_ratio * most) dm.grid.set_log_odds(i, 0.0f);
+      }
+    }
+  }
+  // In front of a surface: cells that beams crossed far more often than they
+  // ended in are free, whatever the last few observations left (a count at
+  // its cap is a surface's).
+  if (options_.min_hit_fraction > 0) {
+    for (int i = 0; i < grid_.width() * grid_.height(); ++i) {
+      if (dm.grid.State(i) != CellState::kOccupied || hits_[i] == 65535) continue;
+      if (hits_[i] < options_.min_hit_fraction * (hits_[i] + static_cast<double>(crossings_[i]))) {
+        dm.grid.set_log_odds(i, static_cast<float>(-options_.clamp_log_odds));
       }
     }
   }

@@ -36,6 +36,17 @@ struct MapperOptions {
   // number less than this fraction of a neighbour's (stray end points behind
   // a wall); 0 keeps them.
   double stray_hit_ratio = 0.25;
+  // Beyond the paper: the finished grid frees occupied cells that fewer
+  // than this fraction of their beams ended in (hits over hits and
+  // crossings, the counting model's reflection rate). The clamped log-odds
+  // follow the last few observations: a wall face seen last from close by,
+  // with a pose error of half a cell, ends occupied in front of the wall
+  // though beams crossed it ten times as often as they ended there
+  // (random-89 with pose noise, draw 3: 8 cells along an end wall, 1.6 %
+  // spurious). On 16 noisy maps the truly occupied cells' rates were 0.36
+  // or more (13,062 cells); about 100 spurious cells lay below 0.2. 0 keeps
+  // them.
+  double min_hit_fraction = 0.2;
   // Max-range beams clear this far, and never mark; they stop at the first
   // cell the grid holds occupied (no return is weak evidence: dark or glossy
   // surfaces return nothing, and on FR079 such beams cleared the walls of
@@ -408,6 +419,7 @@ class DoorMapper {
   std::vector<uint8_t> flags_;
   std::vector<float> sum_x_, sum_y_;    // mean hit point per cell
   std::vector<uint16_t> hits_;
+  std::vector<uint32_t> crossings_;     // beams that crossed the cell (misses)
   // The same for the dynamic measurements in transient cells: their own
   // log-odds, mean point, count, and the scans of the first and last.
   std::vector<float> dyn_log_odds_, dyn_sum_x_, dyn_sum_y_;

@@ -470,6 +470,31 @@ TEST(DoorMapperTest, RegistrationThinsTheWallsThatPoseNoiseThickens) {
   EXPECT_EQ(with.eval.missed, 0);
 }
 
+TEST(DoorMapperTest, CellsBeamsMostlyCrossedAreFreeWhateverTheirLastHits) {
+  // random-89 with pose noise (draw 3): the robot ends its run close to an
+  // end wall, and its last scans, half a cell off, left 8 cells in front of
+  // the wall occupied that over 100 beams had crossed. Under a fifth of
+  // their beams ended in them: they are freed, and no truly occupied cell
+  // with them.
+  MapperOptions noisy = WithPoseNoise();
+  noisy.seed = 3;
+  MapperOptions last_word = noisy;
+  last_word.min_hit_fraction = 0.0;
+  const MappedWorld counted = MapRandomWorld(89, noisy);
+  const MappedWorld clamped = MapRandomWorld(89, last_word);
+  EXPECT_LE(counted.eval.spurious_occupied_fraction, 0.01);
+  EXPECT_GT(clamped.eval.spurious_occupied_fraction, 0.015);
+  int freed = 0;
+  for (int i = 0; i < counted.map.grid.width() * counted.map.grid.height(); ++i) {
+    if (clamped.map.grid.State(i) != CellState::kOccupied || counted.map.grid.State(i) == CellState::kOccupied) continue;
+    ++freed;
+    const CellIndex c{i % counted.map.grid.width(), i / counted.map.grid.width()};
+    EXPECT_NE(counted.truth.grid.StateAt(counted.map.grid.CellToWorld(c)), CellState::kOccupied) << c.x << ", " << c.y;
+  }
+  EXPECT_GE(freed, 8);
+  ExpectEveryTarget(counted.eval);
+}
+
 TEST(DoorMapperTest, TheRegistrationsPositionPriorKeepsWallsAcrossTheCorridorThin) {
   // Along a corridor its walls leave the position free, and the search's
   // best position there was a noise peak of the reference: 2 cm of pose
