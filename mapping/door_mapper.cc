@@ -83,6 +83,7 @@ DoorMapper::DoorMapper(const Vec2& min_corner, const Vec2& max_corner, const Map
   sum_y_.assign(n, 0.0f);
   hits_.assign(n, 0);
   crossings_.assign(n, 0);
+  crossed_scan_.assign(n, -1);
   if (options.dynamic_freed) {
     dyn_log_odds_.assign(n, 0.0f);
     dyn_sum_x_.assign(n, 0.0f);
@@ -106,6 +107,7 @@ void DoorMapper::UpdateCell(int i, float delta, std::vector<int>* went_low) {
   if (delta < 0) {
     flags_[i] |= kCrossed;
     ++crossings_[i];
+    crossed_scan_[i] = stats_.scans - 1;
   }
   // A transient cell's own log-odds over its dynamic hits (dynamic_freed):
   // once above high_probability and now below low_probability, the dynamic
@@ -262,8 +264,12 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
     for (const ScanSegment& sg : segs) {
       const double len = sg.length();
       if (len < options_.leaf_min_m) continue;
-      (len > options_.leaf_max_m ? wall_segments_ : scan_segments_)
-          .push_back(Observed(map_T_laser * sg.a, map_T_laser * sg.b, scan_index, origin));
+      LeafCandidate c = Observed(map_T_laser * sg.a, map_T_laser * sg.b, scan_index, origin);
+      if (len <= options_.leaf_max_m) {
+        c.free_past_a = SeenFreePast(c.b, c.a, scan_index);
+        c.free_past_b = SeenFreePast(c.a, c.b, scan_index);
+      }
+      (len > options_.leaf_max_m ? wall_segments_ : scan_segments_).push_back(c);
     }
   }
   LineFreedSet(scan_index, origin);
@@ -497,7 +503,12 @@ void DoorMapper::FindLines(const std::vector<Vec2>& points, int scan, const Vec2
       if (longest < options_.leaf_min_m || longest > options_.leaf_max_m) continue;
     }
     const Vec2 centre = centroid + 0.5 * (s_lo + s_hi) * u;
-    candidates_.push_back(Observed(centre - 0.5 * longest * u, centre + 0.5 * longest * u, scan, origin));
+    LeafCandidate leaf = Observed(centre - 0.5 * longest * u, centre + 0.5 * longest * u, scan, origin);
+    if (returns) {  // a scan's own dynamic set: its beams are the last the grid saw
+      leaf.free_past_a = SeenFreePast(leaf.b, leaf.a, scan);
+      leaf.free_past_b = SeenFreePast(leaf.a, leaf.b, scan);
+    }
+    candidates_.push_back(leaf);
     ++stats_.leaf_candidates;
   }
 }
@@ -533,6 +544,37 @@ bool DoorMapper::EndsInFree(const Vec2& near_end, const Vec2& far_end) const {
     free += grid_.StateAt(far_end + s * u) == CellState::kFree;
   }
   return free * 2 >= cells;
+}
+
+int DoorMapper::EverFreeCellsAlong(const Vec2& hinge, double heading) const {
+  const Vec2 u(std::cos(heading), std::sin(heading));
+  int ever_free = 0;
+  for (double s = 0.15; s <= options_.leaf_min_m - 0.05 + 1e-9; s += grid_.resolution()) {
+    const CellIndex c = grid_.WorldToCell(hinge + s * u);
+    ever_free += grid_.InBounds(c) && (flags_[grid_.Index(c)] & kEverLow);
+  }
+  return ever_free;
+}
+
+bool DoorMapper::EndsInView(const LeafCandidate& o, bool dynamic, const Vec2& near_end, const Vec2& far_end) const {
+  // A polygon edge: the cells past its far end seen free, and by its own
+  // scan. A dynamic line (the leaf seen moving) ends at its far end unless
+  // those cells were seen free, but not by its own scan: then the leaf's
+  // hidden rest may stand there. (A line of the freed set has no scan of its
+  // own: free_past_* stay true.)
+  const bool own_scan = far_end == o.a ? o.free_past_a : o.free_past_b;
+  if (dynamic) return own_scan || !EndsInFree(near_end, far_end);
+  return own_scan && EndsInFree(near_end, far_end);
+}
+
+bool DoorMapper::SeenFreePast(const Vec2& near_end, const Vec2& far_end, int scan) const {
+  const Vec2 u = (far_end - near_end).normalized();
+  int crossed = 0, cells = 0;
+  for (double s = 0.1; s <= 0.3; s += grid_.resolution(), ++cells) {
+    const CellIndex c = grid_.WorldToCell(far_end + s * u);
+    crossed += grid_.InBounds(c) && crossed_scan_[grid_.Index(c)] == scan;
+  }
+  return crossed * 2 >= cells;
 }
 
 bool DoorMapper::IsWallPiece(const Vec2& near_end, const Vec2& far_end) const {
@@ -678,6 +720,7 @@ struct AtHinge {
   bool freed = false;
   bool free_held_free = false;
   bool ends_in_free = true;  // free cells past its far end (a polygon edge: EndsInFree)
+  bool seen_to_end = true;   // and seen free in its own scan (DoorMapper::EndsInView)
 };
 
 // Observations at one hinge whose headings lie close together: one angle.
@@ -689,6 +732,8 @@ struct Mode {
   int free_held_free = 0;
   int leaf_views = 0;  // members that are leaf lines (not wall edges through the hinge)
   int free_ended = 0;  // leaf views that end in free space
+  int seen_to_end = 0;  // of them, seen free there in their own scan
+  bool ever_free = false;  // cells along it were once seen free (DoorMapper::EverFreeCellsAlong)
 };
 
 size_t SharedScans(const Mode& a, const Mode& b) {
@@ -856,7 +901,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
         const Vec2& near_end = far == obs[k].a ? obs[k].b : obs[k].a;
         at.push_back({std::atan2(far.y() - centre.y(), far.x() - centre.x()), (far - centre).norm(), obs[k].scan, dynamic,
                       static_cast<int>(k), dynamic && obs[k].freed, dynamic && obs[k].free_held_free,
-                      dynamic || EndsInFree(near_end, far)});
+                      dynamic || EndsInFree(near_end, far), EndsInView(obs[k], dynamic, near_end, far)});
       }
       // Wall edges through the hinge: the wall on either side of it, as an
       // angle of the leaf when the edge runs on for a leaf's length (a closed
@@ -892,11 +937,14 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
           m.free_held_free += a->free_held_free;
           m.leaf_views += a->far_m >= 0;
           m.free_ended += a->far_m >= 0 && a->ends_in_free;
+          m.seen_to_end += a->far_m >= 0 && a->seen_to_end;
           // (A line of the freed set is not seen in the scan that lined it:
           // the leaf stood there before.)
           if (!a->freed) m.scans.push_back(a->scan);
         }
         m.heading = std::atan2(sn, cs);
+        m.ever_free = options_.rank_ever_free_first &&
+                      EverFreeCellsAlong(centre, m.heading) >= options_.min_ever_free_cells;
         std::sort(m.scans.begin(), m.scans.end());
         m.scans.erase(std::unique(m.scans.begin(), m.scans.end()), m.scans.end());
       }
@@ -923,6 +971,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       // after them; see MapperOptions::rank_by_leaf_views.)
       const bool by_leaf = options_.rank_by_leaf_views;
       std::sort(modes.begin(), modes.end(), [&](const Mode& a, const Mode& b) {
+        if (a.ever_free != b.ever_free) return a.ever_free;
         if (by_leaf && a.leaf_views != b.leaf_views) return a.leaf_views > b.leaf_views;
         return a.members.size() > b.members.size();
       });
@@ -949,6 +998,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       for (const Mode& m : modes) {
         const double rel = AngleDiff(m.heading, ref);
         if (!exclusive(m) || std::max(hi, rel) - std::min(lo, rel) > options_.max_rotation_rad) continue;
+
         lo = std::min(lo, rel);
         hi = std::max(hi, rel);
         taken_modes.push_back(&m);
@@ -1093,11 +1143,13 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
     }
     // The leaf: per angle, the upper quartile of the far ends' distances
     // (the longest views are the least occluded).
-    auto length_at = [&](const Mode& m, bool free_ended_only) {
+    // (Of every view, or of those that end in free space.)
+    enum Views { kEvery, kFreeEnded };
+    auto length_at = [&](const Mode& m, Views views) {
       std::vector<double> far;
       for (const AtHinge* a : m.members) {
         if (a->far_m < 0) continue;  // a wall edge: no length
-        if (free_ended_only && !a->ends_in_free) continue;
+        if (views == kFreeEnded && !a->ends_in_free) continue;
         const LeafCandidate& o = obs[a->observation];
         far.push_back(std::max((o.a - hinge).norm(), (o.b - hinge).norm()));
       }
@@ -1120,7 +1172,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       return std::max(upper_quartile, *(first + group / 2));
     };
     double longest = 0.0;
-    for (const Mode* m : taken_modes) longest = std::max(longest, length_at(*m, false));
+    for (const Mode* m : taken_modes) longest = std::max(longest, length_at(*m, kEvery));
     longest = std::clamp(longest, options_.leaf_min_m, options_.leaf_max_m);
     if (near_door(hinge)) continue;
     Door d;
@@ -1137,23 +1189,41 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
     // free end stands in free space; closed, a recessed leaf hides its ends
     // behind the frame and a flush one runs on into the wall (used only
     // when no open angle was seen often enough).
+    // In turn, until one gives a length:
+    // 0. the open angles' views that end in free space (MapperOptions::
+    //    length_from_free_ends; else every view), of angles one view of
+    //    which at least was seen to its end in its own scan
+    //    (free_past_in_own_scan);
+    // 1. the closed angle, seen as a leaf there (min_length_observations
+    //    dynamic views; a flush one's polygon edges run on into the wall);
+    // 2. the open angles' views that end in free space;
+    // 3. the closed angle.
     double length = 0.0;
-    for (int closed_too = 0; closed_too < 2 && length == 0.0; ++closed_too) {
+    const bool own_scan = options_.free_past_in_own_scan;
+    for (int tier = own_scan ? 0 : 2; tier < 4 && length == 0.0; ++tier) {
+      const bool closed_tier = tier == 1 || tier == 3;
       for (const Mode* m : taken_modes) {
         const bool closed = std::abs(AngleDiff(m->heading, d.closed_heading_rad)) < options_.mode_tolerance_rad;
-        const bool free_ended_only = !closed && options_.length_from_free_ends;
-        const int views = free_ended_only ? m->free_ended : m->leaf_views;
-        if ((closed_too || !closed) && views >= options_.min_length_observations) {
-          double l = length_at(*m, free_ended_only);
-          // Closed, the leaf's last cells before the frame never turn
-          // transient (their neighbourhood holds the frame), so its
-          // dynamic views stop short: it reaches on to the frame.
-          if (closed && options_.closed_frame_search_m > 0 && l > 0) {
-            const double frame = FrameDistance(hinge, d.closed_heading_rad, l - 0.5 * grid_.resolution());
-            if (frame > l) l = frame;
-          }
-          length = std::max(length, l);
+        if (closed != closed_tier) continue;
+        Views which = kEvery;
+        int views = m->leaf_views;
+        if (tier == 1) {
+          views = m->dynamic;
+        } else if ((tier == 0 || tier == 2) && options_.length_from_free_ends) {
+          which = kFreeEnded;
+          views = m->free_ended;
         }
+        if (tier == 0 && m->seen_to_end == 0) continue;
+        if (views < options_.min_length_observations) continue;
+        double l = length_at(*m, which);
+        // Closed, the leaf's last cells before the frame never turn
+        // transient (their neighbourhood holds the frame), so its dynamic
+        // views stop short: it reaches on to the frame.
+        if (closed && options_.closed_frame_search_m > 0 && l > 0) {
+          const double frame = FrameDistance(hinge, d.closed_heading_rad, l - 0.5 * grid_.resolution());
+          if (frame > l) l = frame;
+        }
+        length = std::max(length, l);
       }
     }
     d.length_m = length > 0 ? std::clamp(length, options_.leaf_min_m, options_.leaf_max_m) : longest;

@@ -136,6 +136,19 @@ struct MapperOptions {
   // random-65, -24, -103 and -120 with pose noise. false: count every
   // observation alike.
   bool rank_by_leaf_views = true;
+  // Beyond that, angles along which cells were once seen free (below
+  // low_probability: the leaf stood there at another time) come before
+  // those along which none was: a wall is never free. random-222's r3
+  // (draw 1) stood open, then closed in its wall's line; the wall on either
+  // side of its hinge came as edges through it, the wall beyond the hinge
+  // in one polygon edge more (2 against 1), and was taken for the closed
+  // leaf (3.14 rad off, the wall cut out and the leaf left in). Counted
+  // over the cells 0.15 m to leaf_min_m - 0.05 m out, min_ever_free_cells
+  // of them. (A rule that dropped such angles outright lost doors: a closed
+  // leaf's cells are never free when its doorway was not seen open, as in
+  // random-20.) false: leaf views only.
+  bool rank_ever_free_first = true;
+  int min_ever_free_cells = 2;
   // A static angle seen together with one taken before it (not the first)
   // is left out, but the taken one may be the structure and the left-out one
   // the leaf: the wall behind random-191's r1, hinged 1 m from the
@@ -242,6 +255,18 @@ struct MapperOptions {
   // with pose noise (draw 2): 6 static views of a half-hidden leaf, 0.23 m
   // short. false: every view.
   bool length_from_free_ends = true;
+  // Seen to its end: those cells were crossed by the view's own scan's
+  // beams, seen free while the leaf stood there (a dynamic line counts
+  // unless they were seen free, but not by its scan). Cells seen free only
+  // before a leaf swung in hold its hidden rest: random-257's r2 (0.8 m)
+  // swung open late in the log and was seen at its open angle in 5 scans,
+  // 0.46-0.55 m of it each time, the cells past that free from before; its
+  // length came out 0.25-0.28 m short with every noise draw. An open angle
+  // none of whose views was seen to its end gives a length only after the
+  // closed angle seen as a leaf (ExtractDoors' tiers). Pose error does not
+  // enter: a view and its beams are of one scan. false: the grid's cells
+  // at the end of the log only.
+  bool free_past_in_own_scan = true;
   // A length read from the closed angle (no open angle seen often enough)
   // reaches on to the frame: the cells past the views' far end that were
   // ever seen free, up to closed_frame_search_m beyond it (0: off). The
@@ -318,6 +343,9 @@ struct LeafCandidate {
   // cells of its ends was free before the leaf stood there (its hits were
   // dynamic), held it for a while and was free again after.
   bool free_held_free = false;
+  // A polygon edge: the cells 0.1-0.3 m past each end (mostly) crossed by
+  // its own scan's beams (DoorMapper::SeenFreePast).
+  bool free_past_a = true, free_past_b = true;
 };
 
 struct MapperStats {
@@ -408,6 +436,15 @@ class DoorMapper {
   bool IsWallPiece(const Vec2& near_end, const Vec2& far_end) const;
   // Whether the cells just past far_end, along the line from near_end, were seen free.
   bool EndsInFree(const Vec2& near_end, const Vec2& far_end) const;
+  // Whether most cells 0.1-0.3 m past far_end, on the line from near_end,
+  // were crossed by a beam of scan `scan` (called while it is the last).
+  bool SeenFreePast(const Vec2& near_end, const Vec2& far_end, int scan) const;
+  // Whether an observation's far end is the leaf's: MapperOptions::
+  // length_from_free_ends and free_past_in_own_scan.
+  bool EndsInView(const LeafCandidate& o, bool dynamic, const Vec2& near_end, const Vec2& far_end) const;
+  // Cells once seen free (kEverLow) on the line from hinge at heading,
+  // 0.15 m to leaf_min_m - 0.05 m out.
+  int EverFreeCellsAlong(const Vec2& hinge, double heading) const;
   bool LiesOnWall(const LeafCandidate& c) const;
   Pose2 Register(const Pose2& guess, const LaserScan& scan) const;
 
@@ -420,6 +457,7 @@ class DoorMapper {
   std::vector<float> sum_x_, sum_y_;    // mean hit point per cell
   std::vector<uint16_t> hits_;
   std::vector<uint32_t> crossings_;     // beams that crossed the cell (misses)
+  std::vector<int> crossed_scan_;       // the last scan one did (-1: none)
   // The same for the dynamic measurements in transient cells: their own
   // log-odds, mean point, count, and the scans of the first and last.
   std::vector<float> dyn_log_odds_, dyn_sum_x_, dyn_sum_y_;

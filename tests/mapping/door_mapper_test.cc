@@ -328,12 +328,44 @@ TEST(DoorMapperTest, TheHiddenRestOfALeafIsNoWallAndGivesNoLength) {
   MapperOptions wall_test;
   wall_test.hidden_leaf_rest = false;
   EXPECT_TRUE(r2(MapRandomWorld(190, wall_test)).found.empty());
-  // Read for its length, they make it 0.64 m.
+  // Read for its length, they make it 0.64 m. (None of them was seen to its
+  // end in its own scan either, which alone also keeps them out.)
   MapperOptions every_view;
   every_view.length_from_free_ends = false;
+  every_view.free_past_in_own_scan = false;
   const DoorRow short_leaf = r2(MapRandomWorld(190, every_view));
   ASSERT_FALSE(short_leaf.found.empty());
   EXPECT_GT(short_leaf.length_error_m, 0.2);
+}
+
+TEST(DoorMapperTest, OfTheWallsOnEitherSideOfTheHingeTheLeafsIsTheOneOnceSeenFree) {
+  // random-222's r3 (draw 1) stood open, then closed in its wall's line.
+  // The wall on either side of its hinge came as edges through it, the wall
+  // beyond the hinge in one polygon edge more, and was taken for the closed
+  // leaf: the wall was cut out and the leaf left in. The doorway's cells
+  // were seen free while the door stood open; the wall's never were.
+  const MapperOptions noisy = WithPoseNoise();
+  MapperOptions by_views = noisy;
+  by_views.rank_ever_free_first = false;
+  const MappedWorld w = MapRandomWorld(222, noisy);
+  EXPECT_LT(RowOf(w.eval, "r3").closed_heading_error_rad, 0.1);
+  ExpectEveryTarget(w.eval);
+  const MappedWorld wrong = MapRandomWorld(222, by_views);
+  EXPECT_GT(RowOf(wrong.eval, "r3").closed_heading_error_rad, 3.0);
+  EXPECT_GT(wrong.eval.spurious_occupied_fraction, 0.01);
+}
+
+TEST(DoorMapperTest, AnOpenLeafsLengthComesFromViewsSeenToTheirEndInTheirOwnScan) {
+  // random-257's r2 (0.8 m) swung open late in the log and was seen at its
+  // open angle in 5 scans, about half of it each time: the cells past those
+  // views' ends had been seen free before the leaf swung in, never by the
+  // views' own scans. The length comes from its closed angle instead.
+  MapperOptions grid_only;
+  grid_only.free_past_in_own_scan = false;
+  const MappedWorld w = MapRandomWorld(257);
+  EXPECT_LT(RowOf(w.eval, "r2").length_error_m, 0.05);
+  ExpectEveryTarget(w.eval);
+  EXPECT_GT(RowOf(MapRandomWorld(257, grid_only).eval, "r2").length_error_m, 0.2);
 }
 
 TEST(DoorMapperTest, TheHingeIsFittedToTheObservationsNearTheFittedHinge) {
