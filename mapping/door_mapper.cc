@@ -1058,6 +1058,21 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       }
       span = hi - lo;
       if (span < options_.min_angle_diff_rad) return false;
+      // The two angles apart: seen in more than one view each (or a freed
+      // line that was free, held the leaf and was free again).
+      if (options_.min_angle_views > 1) {
+        double l = 0.0, h = 0.0;
+        for (const Mode* t : taken_modes) {
+          if (t != taken_modes.front() && static_cast<int>(t->members.size()) < options_.min_angle_views &&
+              t->free_held_free == 0) {
+            continue;
+          }
+          const double rel = AngleDiff(t->heading, ref);
+          l = std::min(l, rel);
+          h = std::max(h, rel);
+        }
+        if (h - l < options_.min_angle_diff_rad) return false;
+      }
       if (few_dynamic && std::none_of(taken_modes.begin() + 1, taken_modes.end(), [&](const Mode* m) {
             return static_cast<int>(m->scans.size()) >= options_.long_seen_scans;
           })) {

@@ -148,6 +148,12 @@ struct MapperOptions {
   // leaf's cells are never free when its doorway was not seen open, as in
   // random-20.) false: leaf views only.
   bool rank_ever_free_first = true;
+  // A door's range must reach min_angle_diff_rad over angles seen in at
+  // least min_angle_views views (the first angle, and a freed line that was
+  // free, held the leaf and was free again, always count): random-301's
+  // false door stood at the free end of r2's leaf, its second angle one
+  // dynamic line (every noise draw). 1: any angle counts.
+  int min_angle_views = 2;
   int min_ever_free_cells = 2;
   // A static angle seen together with one taken before it (not the first)
   // is left out, but the taken one may be the structure and the left-out one

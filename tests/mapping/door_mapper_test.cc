@@ -355,6 +355,18 @@ TEST(DoorMapperTest, OfTheWallsOnEitherSideOfTheHingeTheLeafsIsTheOneOnceSeenFre
   EXPECT_GT(wrong.eval.spurious_occupied_fraction, 0.01);
 }
 
+TEST(DoorMapperTest, ADoorsTwoAnglesAreEachSeenInMoreThanOneView) {
+  // random-301: views of r2's leaf that do not reach its hinge cross, at
+  // its free end, one dynamic line 0.62 rad away; that one line made a
+  // second angle and a false door there.
+  MapperOptions one_view;
+  one_view.min_angle_views = 1;
+  const MappedWorld w = MapRandomWorld(301);
+  EXPECT_EQ(w.eval.false_doors, 0);
+  EXPECT_EQ(w.eval.missed, 0);
+  EXPECT_EQ(MapRandomWorld(301, one_view).eval.false_doors, 1);
+}
+
 TEST(DoorMapperTest, AnOpenLeafsLengthComesFromViewsSeenToTheirEndInTheirOwnScan) {
   // random-257's r2 (0.8 m) swung open late in the log and was seen at its
   // open angle in 5 scans, about half of it each time: the cells past those
