@@ -409,6 +409,7 @@ void DoorMapper::StartSecondPass() {
   std::fill(sum_y_.begin(), sum_y_.end(), 0.0f);
   std::fill(hits_.begin(), hits_.end(), 0);
   std::fill(crossings_.begin(), crossings_.end(), 0);
+  std::fill(crossed_scan_.begin(), crossed_scan_.end(), -1);  // (scans count from 0 again)
   std::fill(dyn_log_odds_.begin(), dyn_log_odds_.end(), 0.0f);
   std::fill(dyn_sum_x_.begin(), dyn_sum_x_.end(), 0.0f);
   std::fill(dyn_sum_y_.begin(), dyn_sum_y_.end(), 0.0f);
@@ -998,7 +999,6 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       for (const Mode& m : modes) {
         const double rel = AngleDiff(m.heading, ref);
         if (!exclusive(m) || std::max(hi, rel) - std::min(lo, rel) > options_.max_rotation_rad) continue;
-
         lo = std::min(lo, rel);
         hi = std::max(hi, rel);
         taken_modes.push_back(&m);

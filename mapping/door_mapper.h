@@ -148,13 +148,13 @@ struct MapperOptions {
   // leaf's cells are never free when its doorway was not seen open, as in
   // random-20.) false: leaf views only.
   bool rank_ever_free_first = true;
+  int min_ever_free_cells = 2;
   // A door's range must reach min_angle_diff_rad over angles seen in at
   // least min_angle_views views (the first angle, and a freed line that was
   // free, held the leaf and was free again, always count): random-301's
   // false door stood at the free end of r2's leaf, its second angle one
   // dynamic line (every noise draw). 1: any angle counts.
   int min_angle_views = 2;
-  int min_ever_free_cells = 2;
   // A static angle seen together with one taken before it (not the first)
   // is left out, but the taken one may be the structure and the left-out one
   // the leaf: the wall behind random-191's r1, hinged 1 m from the
@@ -349,8 +349,9 @@ struct LeafCandidate {
   // cells of its ends was free before the leaf stood there (its hits were
   // dynamic), held it for a while and was free again after.
   bool free_held_free = false;
-  // A polygon edge: the cells 0.1-0.3 m past each end (mostly) crossed by
-  // its own scan's beams (DoorMapper::SeenFreePast).
+  // A polygon edge or a scan's dynamic line: the cells 0.1-0.3 m past each
+  // end (mostly) crossed by its own scan's beams (DoorMapper::SeenFreePast;
+  // a line of the freed set has no scan of its own: true).
   bool free_past_a = true, free_past_b = true;
 };
 
