@@ -536,15 +536,21 @@ bool DoorMapper::ExtendAlong(const std::vector<Vec2>& returns, const Vec2& centr
   return *s_lo < lo0 || *s_hi > hi0;
 }
 
+// Whether `holds` is true at most of the points 0.1-0.3 m past far_end, a
+// cell apart, on the line from near_end.
+template <typename Holds>
+bool MostCellsPast(double resolution, const Vec2& near_end, const Vec2& far_end, const Holds& holds) {
+  const Vec2 u = (far_end - near_end).normalized();
+  int yes = 0, cells = 0;
+  for (double s = 0.1; s <= 0.3; s += resolution, ++cells) yes += holds(Vec2(far_end + s * u));
+  return yes * 2 >= cells;
+}
+
 bool DoorMapper::EndsInFree(const Vec2& near_end, const Vec2& far_end) const {
   // Most cells 0.1-0.3 m past the far end seen free: the leaf was seen to
   // its end (not hidden behind its frame, nor cut off by the view).
-  const Vec2 u = (far_end - near_end).normalized();
-  int free = 0, cells = 0;
-  for (double s = 0.1; s <= 0.3; s += grid_.resolution(), ++cells) {
-    free += grid_.StateAt(far_end + s * u) == CellState::kFree;
-  }
-  return free * 2 >= cells;
+  return MostCellsPast(grid_.resolution(), near_end, far_end,
+                       [&](const Vec2& p) { return grid_.StateAt(p) == CellState::kFree; });
 }
 
 int DoorMapper::EverFreeCellsAlong(const Vec2& hinge, double heading) const {
@@ -569,13 +575,10 @@ bool DoorMapper::EndsInView(const LeafCandidate& o, bool dynamic, const Vec2& ne
 }
 
 bool DoorMapper::SeenFreePast(const Vec2& near_end, const Vec2& far_end, int scan) const {
-  const Vec2 u = (far_end - near_end).normalized();
-  int crossed = 0, cells = 0;
-  for (double s = 0.1; s <= 0.3; s += grid_.resolution(), ++cells) {
-    const CellIndex c = grid_.WorldToCell(far_end + s * u);
-    crossed += grid_.InBounds(c) && crossed_scan_[grid_.Index(c)] == scan;
-  }
-  return crossed * 2 >= cells;
+  return MostCellsPast(grid_.resolution(), near_end, far_end, [&](const Vec2& p) {
+    const CellIndex c = grid_.WorldToCell(p);
+    return grid_.InBounds(c) && crossed_scan_[grid_.Index(c)] == scan;
+  });
 }
 
 bool DoorMapper::IsWallPiece(const Vec2& near_end, const Vec2& far_end) const {
@@ -1198,13 +1201,11 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
     d.closed_heading_rad = closed_fit.heading;
     d.opening_min_rad = closed_fit.opening_min;
     d.opening_max_rad = closed_fit.opening_max;
-    // The length: per open angle seen often enough (min_length_observations
-    // leaf views), the upper quartile of the far ends' distances (the
-    // longest views are the least occluded); the longest angle's. Open, the
-    // free end stands in free space; closed, a recessed leaf hides its ends
-    // behind the frame and a flush one runs on into the wall (used only
-    // when no open angle was seen often enough).
-    // In turn, until one gives a length:
+    // The length: per angle, the upper quartile of its views' far ends
+    // (length_at); the longest angle's. Open, the free end stands in free
+    // space; closed, a recessed leaf hides its ends behind the frame and a
+    // flush one runs on into the wall. In turn, until one gives a length (an
+    // angle seen in min_length_observations such views):
     // 0. the open angles' views that end in free space (MapperOptions::
     //    length_from_free_ends; else every view), of angles one view of
     //    which at least was seen to its end in its own scan
