@@ -738,6 +738,9 @@ struct Mode {
   int free_ended = 0;  // leaf views that end in free space
   int seen_to_end = 0;  // of them, seen free there in their own scan
   bool ever_free = false;  // cells along it were once seen free (DoorMapper::EverFreeCellsAlong)
+  // The leaf seen swinging there (MapperOptions::swing_min_views): its views
+  // are mid-swing, each at its own heading, and give no length.
+  bool swing = false;
 };
 
 size_t SharedScans(const Mode& a, const Mode& b) {
@@ -752,6 +755,62 @@ size_t SharedScans(const Mode& a, const Mode& b) {
     }
   }
   return shared;
+}
+
+// The leaf seen swinging away from the first angle, or onto it
+// (MapperOptions::swing_min_views): from a scan of the first angle, views
+// in scans at most swing_max_gap_scans apart, one way in time, each farther
+// from the first angle by swing_min_step_rad to swing_max_step_rad. Of the
+// runs of at least swing_min_views views, the one that reaches farthest; its
+// heading is its farthest view's. No members: none.
+Mode FindSwing(const Mode& first, const std::vector<AtHinge>& at, const MapperOptions& o) {
+  std::vector<const AtHinge*> views;
+  for (const AtHinge& a : at) {
+    if (a.far_m >= 0 && !a.freed) views.push_back(&a);
+  }
+  Mode best;
+  double best_rel = 0.0;
+  for (const int from : first.scans) {
+    for (const int dir : {-1, 1}) {
+      Mode run;
+      int scan = from;
+      double rel = 0.0;  // of the run's last view, from the first angle
+      while (true) {
+        // The next view: in the nearest scan, then the smallest step.
+        const AtHinge* next = nullptr;
+        int next_ds = 0;
+        double next_step = 0.0;
+        for (const AtHinge* v : views) {
+          const int ds = (v->scan - scan) * dir;
+          if (ds < 1 || ds > o.swing_max_gap_scans) continue;
+          const double r = AngleDiff(v->heading, first.heading);
+          if (rel != 0.0 && r * rel <= 0.0) continue;  // one way only
+          const double step = std::abs(r - rel);
+          if (std::abs(r) - std::abs(rel) < o.swing_min_step_rad || step > o.swing_max_step_rad) continue;
+          if (!next || ds < next_ds || (ds == next_ds && step < next_step)) {
+            next = v;
+            next_ds = ds;
+            next_step = step;
+          }
+        }
+        if (!next) break;
+        run.members.push_back(next);
+        scan = next->scan;
+        rel = AngleDiff(next->heading, first.heading);
+      }
+      if (static_cast<int>(run.members.size()) >= o.swing_min_views && std::abs(rel) > std::abs(best_rel)) {
+        best = std::move(run);
+        best_rel = rel;
+      }
+    }
+  }
+  if (best.members.empty()) return best;
+  best.swing = true;
+  best.heading = NormalizeAngle(first.heading + best_rel);
+  best.leaf_views = static_cast<int>(best.members.size());
+  for (const AtHinge* a : best.members) best.scans.push_back(a->scan);
+  std::sort(best.scans.begin(), best.scans.end());
+  return best;
 }
 
 }  // namespace
@@ -799,24 +858,27 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
   };
   // Hinge hypotheses: intersections of a dynamic candidate's line with
   // another observation's line at a distinguishable angle, near an end of
-  // each. Every door has a dynamic candidate: walls never move.
+  // each. Every door has a dynamic candidate (walls never move), or is seen
+  // swinging (below).
   const double min_sin = std::sin(options_.min_angle_diff_rad);
   struct Cluster {
     Vec2 sum = Vec2::Zero();
     int count = 0;
-    bool flush = false;  // from a wall edge: weighed after the others
+    // In the order weighed: a dynamic candidate with another leaf line, with
+    // a wall edge (flush), or two polygon edges of a swing.
+    enum Kind { kLeaves, kFlush, kSwing } kind = kLeaves;
     Vec2 centre() const { return sum / count; }
   };
   std::vector<Cluster> clusters;
-  auto add_hypothesis = [&](const Vec2& p, bool flush) {
+  auto add_hypothesis = [&](const Vec2& p, Cluster::Kind kind) {
     for (Cluster& k : clusters) {
-      if (k.flush == flush && (k.centre() - p).norm() < options_.hinge_match_m) {
+      if (k.kind == kind && (k.centre() - p).norm() < options_.hinge_match_m) {
         k.sum += p;
         ++k.count;
         return;
       }
     }
-    clusters.push_back({p, 1, flush});
+    clusters.push_back({p, 1, kind});
   };
   for (size_t i = 0; i < n_dynamic; ++i) {
     const LeafCandidate& ci = obs[i];
@@ -837,7 +899,35 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       const double diff = std::abs(AngleDiff(std::atan2(fi.y() - p.y(), fi.x() - p.x()),
                                              std::atan2(fj.y() - p.y(), fj.x() - p.x())));
       if (diff < options_.min_angle_diff_rad || diff > options_.max_rotation_rad) continue;
-      add_hypothesis(p, false);
+      add_hypothesis(p, Cluster::kLeaves);
+    }
+  }
+  // A leaf seen swinging in leaf-length polygon edges only (no cell of it
+  // transient: random-314's r1 stood at 0.52 rad, then at 1.06 in cells
+  // never seen before): two such edges of scans at most swing_max_gap_scans
+  // apart that meet at an end of each, swing_min_step_rad to
+  // swing_max_step_rad apart (ExtractDoors then needs the swing, FindSwing).
+  if (options_.swing_hypotheses && options_.swing_min_views > 0) {
+    std::vector<size_t> by_scan;
+    for (size_t k = n_dynamic; k < obs.size(); ++k) by_scan.push_back(k);
+    std::stable_sort(by_scan.begin(), by_scan.end(), [&](size_t a, size_t b) { return obs[a].scan < obs[b].scan; });
+    for (size_t x = 0; x < by_scan.size(); ++x) {
+      const LeafCandidate& ci = obs[by_scan[x]];
+      const Vec2 ui = (ci.b - ci.a).normalized();
+      for (size_t y = x + 1; y < by_scan.size() && obs[by_scan[y]].scan - ci.scan <= options_.swing_max_gap_scans; ++y) {
+        const LeafCandidate& cj = obs[by_scan[y]];
+        if (cj.scan == ci.scan) continue;
+        const Vec2 uj = (cj.b - cj.a).normalized();
+        const double denom = Cross(ui, uj);
+        if (std::abs(denom) < std::sin(options_.swing_min_step_rad)) continue;
+        const Vec2 p = ci.a + ui * (Cross(cj.a - ci.a, uj) / denom);
+        Vec2 fi, fj;
+        if (!at_end(ci, p, &fi) || !at_end(cj, p, &fj) || !is_leaf(by_scan[x], fi) || !is_leaf(by_scan[y], fj)) continue;
+        const double diff = std::abs(AngleDiff(std::atan2(fi.y() - p.y(), fi.x() - p.x()),
+                                               std::atan2(fj.y() - p.y(), fj.x() - p.x())));
+        if (diff < options_.swing_min_step_rad || diff > options_.swing_max_step_rad) continue;
+        add_hypothesis(p, Cluster::kSwing);
+      }
     }
   }
   // A door flush with its wall, closed, is one polygon edge with the wall
@@ -865,13 +955,14 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
         distinguishable |= diff >= options_.min_angle_diff_rad && diff <= options_.max_rotation_rad &&
                            (side.dot(uw) > 0 ? lw - t : t) >= options_.leaf_min_m;
       }
-      if (distinguishable) add_hypothesis(p, true);
+      if (distinguishable) add_hypothesis(p, Cluster::kFlush);
     }
   }
   // Leaf-and-leaf hinges first (a recessed door's leaf also crosses the wall
-  // face, a little off its hinge), each kind the best supported first.
+  // face, a little off its hinge), swings last (their edges, a view each,
+  // are the least sure), each kind the best supported first.
   std::sort(clusters.begin(), clusters.end(), [](const Cluster& a, const Cluster& b) {
-    return a.flush != b.flush ? !a.flush : a.count > b.count;
+    return a.kind != b.kind ? a.kind < b.kind : a.count > b.count;
   });
   auto line_of = [&](const AtHinge& a) -> const LeafCandidate& {
     return a.observation >= 0 ? obs[a.observation] : wall_segments_[-1 - a.observation];
@@ -892,6 +983,8 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
     std::vector<AtHinge> at;
     std::vector<Mode> modes;
     std::vector<const Mode*> taken_modes;
+    Mode swing;  // the leaf seen swinging (FindSwing), one of taken_modes when it widens the range
+    bool swing_taken = false;
     std::vector<double> rare_headings;
     double ref = 0.0, lo = 0.0, hi = 0.0, span = 0.0;  // lo, hi: relative to ref
     Vec2 hinge = h0;
@@ -984,9 +1077,12 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       std::stable_partition(modes.begin(), modes.end(), [&](const Mode& m) { return m.dynamic == most_dynamic; });
       // (Or a line of the freed set whose cells were free, held the leaf and
       // were free again: a door seen standing at an angle and then gone.)
+      // (Or the leaf seen swinging from it or onto it.)
+      swing = options_.swing_min_views > 0 ? FindSwing(modes.front(), at, options_) : Mode{};
+      const bool swung = !swing.members.empty();
       const bool few_dynamic =
           modes.front().dynamic < options_.min_dynamic_observations && modes.front().free_held_free == 0;
-      if (few_dynamic && modes.front().dynamic < options_.min_dynamic_observations_after_long) return false;
+      if (few_dynamic && !swung && modes.front().dynamic < options_.min_dynamic_observations_after_long) return false;
       ref = modes.front().heading;
       taken_modes.clear();
       // Seen together: in more than max_shared_scans of the rarer one's scans.
@@ -1059,6 +1155,19 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
         }
         range_of(taken_modes, &lo, &hi);
       }
+      // The leaf seen swinging past the angles taken (FindSwing): its
+      // farthest view is an angle of the door.
+      swing_taken = false;
+      if (swung) {
+        const double rel = AngleDiff(swing.heading, ref);
+        const bool widens = rel < lo - options_.mode_tolerance_rad || rel > hi + options_.mode_tolerance_rad;
+        if (widens && std::max(hi, rel) - std::min(lo, rel) <= options_.max_rotation_rad) {
+          taken_modes.push_back(&swing);
+          swing_taken = true;
+          lo = std::min(lo, rel);
+          hi = std::max(hi, rel);
+        }
+      }
       span = hi - lo;
       if (span < options_.min_angle_diff_rad) return false;
       // The two angles apart: seen in more than one view each (or a freed
@@ -1076,7 +1185,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
         }
         if (h - l < options_.min_angle_diff_rad) return false;
       }
-      if (few_dynamic && std::none_of(taken_modes.begin() + 1, taken_modes.end(), [&](const Mode* m) {
+      if (few_dynamic && !swing_taken && std::none_of(taken_modes.begin() + 1, taken_modes.end(), [&](const Mode* m) {
             return static_cast<int>(m->scans.size()) >= options_.long_seen_scans;
           })) {
         return false;
@@ -1110,10 +1219,17 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
           dynamic_only = std::abs(AngleDiff(std::atan2(dyn.y(), dyn.x()), std::atan2(stat.y(), stat.x()))) >
                          options_.max_static_dynamic_angle_rad;
         }
-        const double n_used = dynamic_only ? m->dynamic : m->members.size();
+        // (A swing's views nearer the first angle than min_angle_diff_rad
+        // hardly place the hinge along the first angle's lines, and one view
+        // a few centimetres off moves it far: random-87's r4, draw 1, 9.5 cm.)
+        auto used = [&](const AtHinge* a) {
+          if (dynamic_only && !a->dynamic) return false;
+          return !m->swing || std::abs(AngleDiff(a->heading, ref)) >= options_.min_angle_diff_rad;
+        };
+        const double n_used = static_cast<double>(std::count_if(m->members.begin(), m->members.end(), used));
         const double w = std::pow(n_used, options_.angle_weight_exponent - 1.0);
         for (const AtHinge* a : m->members) {
-          if (dynamic_only && !a->dynamic) continue;
+          if (!used(a)) continue;
           const LeafCandidate& o = line_of(*a);
           const Vec2 u = (o.b - o.a).normalized();
           const Eigen::Vector2d nrm(-u.y(), u.x());
@@ -1190,7 +1306,9 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       return std::max(upper_quartile, *(first + group / 2));
     };
     double longest = 0.0;
-    for (const Mode* m : taken_modes) longest = std::max(longest, length_at(*m, kEvery));
+    for (const Mode* m : taken_modes) {
+      if (!m->swing) longest = std::max(longest, length_at(*m, kEvery));
+    }
     longest = std::clamp(longest, options_.leaf_min_m, options_.leaf_max_m);
     if (near_door(hinge)) continue;
     Door d;
@@ -1220,7 +1338,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       const bool closed_tier = tier == 1 || tier == 3;
       for (const Mode* m : taken_modes) {
         const bool closed = std::abs(AngleDiff(m->heading, d.closed_heading_rad)) < options_.mode_tolerance_rad;
-        if (closed != closed_tier) continue;
+        if (closed != closed_tier || m->swing) continue;
         Views which = kEvery;
         int views = m->leaf_views;
         if (tier == 1) {

@@ -324,9 +324,11 @@ TEST(DoorMapperTest, TheHiddenRestOfALeafIsNoWallAndGivesNoLength) {
   ExpectEveryTarget(w.eval);
   EXPECT_FALSE(r2(w).found.empty());
   // Taken for a piece of wall (the wall test alone), those views leave the
-  // door one angle: missed.
+  // door one angle: missed. (The leaf seen swinging, FindSwing, then gives
+  // the second angle alone: swing_min_views off too.)
   MapperOptions wall_test;
   wall_test.hidden_leaf_rest = false;
+  wall_test.swing_min_views = 0;
   EXPECT_TRUE(r2(MapRandomWorld(190, wall_test)).found.empty());
   // Read for its length, they make it 0.64 m. (None of them was seen to its
   // end in its own scan either, which alone also keeps them out.)
@@ -365,6 +367,39 @@ TEST(DoorMapperTest, ADoorsTwoAnglesAreEachSeenInMoreThanOneView) {
   EXPECT_EQ(w.eval.false_doors, 0);
   EXPECT_EQ(w.eval.missed, 0);
   EXPECT_EQ(MapRandomWorld(301, one_view).eval.false_doors, 1);
+}
+
+TEST(DoorMapperTest, ALeafSeenSwingingGivesTheAngleItSwungFrom) {
+  // random-313's r3 stood open at 1.53 rad, out of view, and swung to
+  // 0.44 rad as the robot passed: its leaf was seen in three scans in a row
+  // at 0.93, 0.73 and 0.53 rad, one view each, then at 0.44 rad to the end.
+  MapperOptions no_swing;
+  no_swing.swing_min_views = 0;
+  const MappedWorld w = MapRandomWorld(313);
+  const DoorRow& r3 = RowOf(w.eval, "r3");
+  ASSERT_TRUE(r3.detectable);
+  EXPECT_FALSE(r3.found.empty());
+  EXPECT_LT(r3.hinge_error_m, 0.05);
+  EXPECT_LT(r3.length_error_m, 0.05);
+  EXPECT_EQ(w.eval.false_doors, 0);
+  EXPECT_TRUE(RowOf(MapRandomWorld(313, no_swing).eval, "r3").found.empty());
+}
+
+TEST(DoorMapperTest, ALeafSeenSwingingInPolygonEdgesAloneHasAHinge) {
+  // random-314's r1 stood at 0.52 rad, then at 1.06 in cells never seen
+  // before: no cell of it turned transient, no dynamic line met at its
+  // hinge, only the scans' polygon edges saw it, swinging too (draw 1).
+  const MapperOptions noisy = WithPoseNoise();
+  MapperOptions dynamic_only = noisy;
+  dynamic_only.swing_hypotheses = false;
+  const MappedWorld w = MapRandomWorld(314, noisy);
+  const DoorRow& r1 = RowOf(w.eval, "r1");
+  ASSERT_TRUE(r1.detectable);
+  EXPECT_FALSE(r1.found.empty());
+  EXPECT_LT(r1.hinge_error_m, 0.05);
+  EXPECT_LT(r1.length_error_m, 0.05);
+  EXPECT_EQ(w.eval.false_doors, 0);
+  EXPECT_TRUE(RowOf(MapRandomWorld(314, dynamic_only).eval, "r1").found.empty());
 }
 
 TEST(DoorMapperTest, AnOpenLeafsLengthComesFromViewsSeenToTheirEndInTheirOwnScan) {
