@@ -993,7 +993,15 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       at.clear();
       for (size_t k = 0; k < obs.size(); ++k) {
         Vec2 far;
-        if (explained[k] || !at_end(obs[k], centre, &far) || !is_leaf(k, far)) continue;
+        if (explained[k] || !at_end(obs[k], centre, &far)) continue;
+        if (!is_leaf(k, far)) {
+          // A piece of wall through the hinge: a wall edge there (no length).
+          if (options_.wall_pieces_as_wall_edges) {
+            at.push_back({std::atan2(far.y() - centre.y(), far.x() - centre.x()), -1.0, obs[k].scan, false,
+                          static_cast<int>(k)});
+          }
+          continue;
+        }
         const bool dynamic = k < n_dynamic;
         const Vec2& near_end = far == obs[k].a ? obs[k].b : obs[k].a;
         at.push_back({std::atan2(far.y() - centre.y(), far.x() - centre.x()), (far - centre).norm(), obs[k].scan, dynamic,

@@ -109,6 +109,18 @@ struct MapperOptions {
   // scans: registration error makes stray dynamic lines by walls, and a
   // closed door by the robot's way is seen in many scans.
   int min_wall_edge_scans = 10;
+  // A leaf-length polygon edge at the hinge that is a piece of a wall (the
+  // wall runs on past its far end: no leaf view) counts as a wall edge
+  // through the hinge. A closed flush leaf is such a piece: random-262's r3
+  // stood closed in its wall's line for the log's first 23 scans, seen as
+  // wall pieces and as wall edges through its hinge in 4 scans, too few
+  // for an angle of wall edges (min_wall_edge_scans), and was missed; so
+  // were random-252's r1 (none, draw 1). The wall behind a hinge, seen in
+  // many such pieces together with the leaf, is then no angle apart from
+  // it: 8 doors of 1,280 maps that took it for the closed leaf (3.1 rad
+  // off) are mended, one door (random-92's r6, none) has its closed
+  // heading 2.0 rad off. false: such pieces are left out.
+  bool wall_pieces_as_wall_edges = true;
   // Leaves at least this far apart in angle are distinguishable; at most
   // ~150 deg of rotation (the paper: 180 deg; but a leaf and the wall behind
   // its hinge meet at up to 180 deg, and a piece of that wall seen a few

@@ -257,12 +257,14 @@ TEST(DoorMapperTest, APieceOfWallAtTheHingeIsNotALeafAngle) {
     }
   }
   // (With the hidden rest of leaves read as leaf views, or with the swap of
-  // angles seen together, the hinge stays within 1 cm even so: the rule is
-  // checked with both off.)
+  // angles seen together, or with pieces of wall as wall edges through the
+  // hinge, the hinge stays within 1 cm even so: the rule is checked with
+  // all three off.)
   MapperOptions lenient;
   lenient.max_shared_scans = 0.1;
   lenient.hidden_leaf_rest = false;
   lenient.swap_by_closed_score = false;
+  lenient.wall_pieces_as_wall_edges = false;
   EXPECT_GT(WorstError(MapRandomWorld(78, lenient).eval, &DoorRow::hinge_error_m), 0.05);
 }
 
@@ -276,10 +278,12 @@ TEST(DoorMapperTest, TheWallBehindTheHingeComesAfterTheLeafsViews) {
   ExpectEveryTarget(w.eval);
   for (const DoorRow& row : w.eval.doors) EXPECT_LE(row.closed_heading_error_rad, 0.1) << row.id;
   // (Swapping an angle for one seen together with it when the door then
-  // lines up with its wall, alone, also mends it: it is off here too.)
+  // lines up with its wall, alone, also mends it, and so do pieces of wall
+  // as wall edges through the hinge: both are off here too.)
   MapperOptions by_count = WithPoseNoise();
   by_count.rank_by_leaf_views = false;
   by_count.swap_by_closed_score = false;
+  by_count.wall_pieces_as_wall_edges = false;
   EXPECT_GT(WorstError(MapRandomWorld(65, by_count).eval, &DoorRow::hinge_error_m), 0.05);
 }
 
@@ -295,8 +299,11 @@ TEST(DoorMapperTest, OfTwoAnglesSeenTogetherTheOneThatLinesUpTheDoorIsTheLeaf) {
       EXPECT_LE(row.closed_heading_error_rad, 0.1) << row.id;
     }
   }
+  // (Pieces of wall as wall edges through the hinge, alone, also mend it:
+  // off here too.)
   MapperOptions first_stays;
   first_stays.swap_by_closed_score = false;
+  first_stays.wall_pieces_as_wall_edges = false;
   EXPECT_GT(WorstError(MapRandomWorld(191, first_stays).eval, &DoorRow::hinge_error_m), 0.05);
 }
 
@@ -325,10 +332,12 @@ TEST(DoorMapperTest, TheHiddenRestOfALeafIsNoWallAndGivesNoLength) {
   EXPECT_FALSE(r2(w).found.empty());
   // Taken for a piece of wall (the wall test alone), those views leave the
   // door one angle: missed. (The leaf seen swinging, FindSwing, then gives
-  // the second angle alone: swing_min_views off too.)
+  // the second angle alone, and so do pieces of wall as wall edges through
+  // the hinge: both off too.)
   MapperOptions wall_test;
   wall_test.hidden_leaf_rest = false;
   wall_test.swing_min_views = 0;
+  wall_test.wall_pieces_as_wall_edges = false;
   EXPECT_TRUE(r2(MapRandomWorld(190, wall_test)).found.empty());
   // Read for its length, they make it 0.64 m. (None of them was seen to its
   // end in its own scan either, which alone also keeps them out.)
@@ -347,8 +356,11 @@ TEST(DoorMapperTest, OfTheWallsOnEitherSideOfTheHingeTheLeafsIsTheOneOnceSeenFre
   // leaf: the wall was cut out and the leaf left in. The doorway's cells
   // were seen free while the door stood open; the wall's never were.
   const MapperOptions noisy = WithPoseNoise();
+  // (Pieces of wall as wall edges through the hinge, alone, also mend it:
+  // off here too.)
   MapperOptions by_views = noisy;
   by_views.rank_ever_free_first = false;
+  by_views.wall_pieces_as_wall_edges = false;
   const MappedWorld w = MapRandomWorld(222, noisy);
   EXPECT_LT(RowOf(w.eval, "r3").closed_heading_error_rad, 0.1);
   ExpectEveryTarget(w.eval);
@@ -402,6 +414,25 @@ TEST(DoorMapperTest, ALeafSeenSwingingInPolygonEdgesAloneHasAHinge) {
   EXPECT_TRUE(RowOf(MapRandomWorld(314, dynamic_only).eval, "r1").found.empty());
 }
 
+TEST(DoorMapperTest, AClosedFlushLeafSeenAsAPieceOfWallIsAWallEdgeThroughTheHinge) {
+  // random-262's r3, by the corridor's start, stood closed in its wall's
+  // line for the log's first 23 scans and open later. Its closed views are
+  // polygon edges that run on into the wall past its far end (pieces of
+  // wall, no leaf views), and the wall edges through its hinge there were
+  // seen in 4 scans, too few for an angle of wall edges alone.
+  MapperOptions leaves_only;
+  leaves_only.wall_pieces_as_wall_edges = false;
+  const MappedWorld w = MapRandomWorld(262);
+  const DoorRow& r3 = RowOf(w.eval, "r3");
+  ASSERT_TRUE(r3.detectable);
+  EXPECT_FALSE(r3.found.empty());
+  EXPECT_LT(r3.hinge_error_m, 0.05);
+  EXPECT_LT(r3.length_error_m, 0.05);
+  EXPECT_LT(r3.closed_heading_error_rad, 0.1);
+  ExpectEveryTarget(w.eval);
+  EXPECT_TRUE(RowOf(MapRandomWorld(262, leaves_only).eval, "r3").found.empty());
+}
+
 TEST(DoorMapperTest, AnOpenLeafsLengthComesFromViewsSeenToTheirEndInTheirOwnScan) {
   // random-257's r2 (0.8 m) swung open late in the log and was seen at its
   // open angle in 5 scans, about half of it each time: the cells past those
@@ -450,10 +481,12 @@ TEST(DoorMapperTest, ALeafHalfHiddenInMostViewsIsAsLongAsItsLongestGroupOfViews)
   EXPECT_EQ(w.eval.false_doors, 0);
   EXPECT_LE(WorstError(w.eval, &DoorRow::length_error_m), 0.05);
   // (With the hidden rest of leaves read as leaf views, the quartile is
-  // 0.040 m off: the rule is checked with the wall test alone.)
+  // 0.040 m off, and so it is with pieces of wall as wall edges through the
+  // hinge: the rule is checked with both off.)
   MapperOptions quartile = WithPoseNoise();
   quartile.length_group_fraction = 0.0;
   quartile.hidden_leaf_rest = false;
+  quartile.wall_pieces_as_wall_edges = false;
   EXPECT_GT(WorstError(MapRandomWorld(12, quartile).eval, &DoorRow::length_error_m), 0.05);
 }
 
@@ -517,10 +550,12 @@ TEST(DoorMapperTest, PolygonEdgesAcrossTheWallFaceDoNotPlaceTheHinge) {
   const MappedWorld w = MapRandomWorld(120);
   ExpectEveryTarget(w.eval);
   // (With the hidden rest of leaves read as leaf views, every line puts it
-  // 0.027 m off: the rule is checked with the wall test alone.)
+  // 0.027 m off, and with pieces of wall as wall edges through the hinge
+  // 0.036 m: the rule is checked with both off.)
   MapperOptions every_line;
   every_line.max_static_dynamic_angle_rad = M_PI;
   every_line.hidden_leaf_rest = false;
+  every_line.wall_pieces_as_wall_edges = false;
   EXPECT_GT(WorstError(MapRandomWorld(120, every_line).eval, &DoorRow::hinge_error_m), 0.05);
 }
 
