@@ -743,6 +743,15 @@ struct Mode {
   bool swing = false;
 };
 
+// Where the line through a along u crosses the line through b along v (unit
+// directions); false when they are nearer parallel than min_sin.
+bool Crossing(const Vec2& a, const Vec2& u, const Vec2& b, const Vec2& v, double min_sin, Vec2* p) {
+  const double denom = Cross(u, v);
+  if (std::abs(denom) < min_sin) return false;
+  *p = a + u * (Cross(b - a, v) / denom);
+  return true;
+}
+
 size_t SharedScans(const Mode& a, const Mode& b) {
   size_t shared = 0;
   for (size_t i = 0, j = 0; i < a.scans.size() && j < b.scans.size();) {
@@ -856,6 +865,20 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
     const Vec2& near_end = far == obs[k].a ? obs[k].b : obs[k].a;
     return k < n_dynamic || !IsWallPiece(near_end, far);
   };
+  // Where the lines of observations i and j cross at an end of each (*p),
+  // their far ends from there and the angle between them; false when the
+  // lines are nearer parallel than min_sin or cross at neither end.
+  auto meet = [&](size_t i, size_t j, double min_sin, Vec2* p, Vec2* fi, Vec2* fj, double* diff) {
+    const LeafCandidate& ci = obs[i];
+    const LeafCandidate& cj = obs[j];
+    if (!Crossing(ci.a, (ci.b - ci.a).normalized(), cj.a, (cj.b - cj.a).normalized(), min_sin, p) ||
+        !at_end(ci, *p, fi) || !at_end(cj, *p, fj)) {
+      return false;
+    }
+    *diff = std::abs(AngleDiff(std::atan2(fi->y() - p->y(), fi->x() - p->x()),
+                               std::atan2(fj->y() - p->y(), fj->x() - p->x())));
+    return true;
+  };
   // Hinge hypotheses: intersections of a dynamic candidate's line with
   // another observation's line at a distinguishable angle, near an end of
   // each. Every door has a dynamic candidate (walls never move), or is seen
@@ -882,7 +905,6 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
   };
   for (size_t i = 0; i < n_dynamic; ++i) {
     const LeafCandidate& ci = obs[i];
-    const Vec2 ui = (ci.b - ci.a).normalized();
     const Vec2 mi = 0.5 * (ci.a + ci.b);
     const double li = (ci.b - ci.a).norm();
     for (size_t j = 0; j < obs.size(); ++j) {
@@ -890,14 +912,9 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       const LeafCandidate& cj = obs[j];
       const double lj = (cj.b - cj.a).norm();
       if ((0.5 * (cj.a + cj.b) - mi).norm() > 0.5 * (li + lj) + 2 * search) continue;
-      const Vec2 uj = (cj.b - cj.a) / lj;
-      const double denom = Cross(ui, uj);
-      if (std::abs(denom) < min_sin) continue;
-      const Vec2 p = ci.a + ui * (Cross(cj.a - ci.a, uj) / denom);
-      Vec2 fi, fj;
-      if (!at_end(ci, p, &fi) || !at_end(cj, p, &fj) || !is_leaf(j, fj)) continue;
-      const double diff = std::abs(AngleDiff(std::atan2(fi.y() - p.y(), fi.x() - p.x()),
-                                             std::atan2(fj.y() - p.y(), fj.x() - p.x())));
+      Vec2 p, fi, fj;
+      double diff;
+      if (!meet(i, j, min_sin, &p, &fi, &fj, &diff) || !is_leaf(j, fj)) continue;
       if (diff < options_.min_angle_diff_rad || diff > options_.max_rotation_rad) continue;
       add_hypothesis(p, Cluster::kLeaves);
     }
@@ -911,20 +928,17 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
     std::vector<size_t> by_scan;
     for (size_t k = n_dynamic; k < obs.size(); ++k) by_scan.push_back(k);
     std::stable_sort(by_scan.begin(), by_scan.end(), [&](size_t a, size_t b) { return obs[a].scan < obs[b].scan; });
+    const double min_sin_step = std::sin(options_.swing_min_step_rad);
     for (size_t x = 0; x < by_scan.size(); ++x) {
-      const LeafCandidate& ci = obs[by_scan[x]];
-      const Vec2 ui = (ci.b - ci.a).normalized();
-      for (size_t y = x + 1; y < by_scan.size() && obs[by_scan[y]].scan - ci.scan <= options_.swing_max_gap_scans; ++y) {
-        const LeafCandidate& cj = obs[by_scan[y]];
-        if (cj.scan == ci.scan) continue;
-        const Vec2 uj = (cj.b - cj.a).normalized();
-        const double denom = Cross(ui, uj);
-        if (std::abs(denom) < std::sin(options_.swing_min_step_rad)) continue;
-        const Vec2 p = ci.a + ui * (Cross(cj.a - ci.a, uj) / denom);
-        Vec2 fi, fj;
-        if (!at_end(ci, p, &fi) || !at_end(cj, p, &fj) || !is_leaf(by_scan[x], fi) || !is_leaf(by_scan[y], fj)) continue;
-        const double diff = std::abs(AngleDiff(std::atan2(fi.y() - p.y(), fi.x() - p.x()),
-                                               std::atan2(fj.y() - p.y(), fj.x() - p.x())));
+      const int scan = obs[by_scan[x]].scan;
+      for (size_t y = x + 1; y < by_scan.size() && obs[by_scan[y]].scan - scan <= options_.swing_max_gap_scans; ++y) {
+        if (obs[by_scan[y]].scan == scan) continue;
+        Vec2 p, fi, fj;
+        double diff;
+        if (!meet(by_scan[x], by_scan[y], min_sin_step, &p, &fi, &fj, &diff) || !is_leaf(by_scan[x], fi) ||
+            !is_leaf(by_scan[y], fj)) {
+          continue;
+        }
         if (diff < options_.swing_min_step_rad || diff > options_.swing_max_step_rad) continue;
         add_hypothesis(p, Cluster::kSwing);
       }
@@ -942,11 +956,9 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       const double lw = (w.b - w.a).norm();
       if ((0.5 * (w.a + w.b) - mi).norm() > 0.5 * (li + lw) + search) continue;
       const Vec2 uw = (w.b - w.a) / lw;
-      const double denom = Cross(ui, uw);
-      if (std::abs(denom) < min_sin) continue;
-      const Vec2 p = ci.a + ui * (Cross(w.a - ci.a, uw) / denom);
+      Vec2 p, fi;
+      if (!Crossing(ci.a, ui, w.a, uw, min_sin, &p)) continue;
       const double t = (p - w.a).dot(uw);
-      Vec2 fi;
       if (t < 0 || t > lw || !at_end(ci, p, &fi)) continue;
       const double hi = std::atan2(fi.y() - p.y(), fi.x() - p.x());
       bool distinguishable = false;
@@ -984,7 +996,6 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
     std::vector<Mode> modes;
     std::vector<const Mode*> taken_modes;
     Mode swing;  // the leaf seen swinging (FindSwing), one of taken_modes when it widens the range
-    bool swing_taken = false;
     std::vector<double> rare_headings;
     double ref = 0.0, lo = 0.0, hi = 0.0, span = 0.0;  // lo, hi: relative to ref
     Vec2 hinge = h0;
@@ -1165,13 +1176,11 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       }
       // The leaf seen swinging past the angles taken (FindSwing): its
       // farthest view is an angle of the door.
-      swing_taken = false;
       if (swung) {
         const double rel = AngleDiff(swing.heading, ref);
         const bool widens = rel < lo - options_.mode_tolerance_rad || rel > hi + options_.mode_tolerance_rad;
         if (widens && std::max(hi, rel) - std::min(lo, rel) <= options_.max_rotation_rad) {
           taken_modes.push_back(&swing);
-          swing_taken = true;
           lo = std::min(lo, rel);
           hi = std::max(hi, rel);
         }
@@ -1193,6 +1202,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
         }
         if (h - l < options_.min_angle_diff_rad) return false;
       }
+      const bool swing_taken = taken_modes.back() == &swing;
       if (few_dynamic && !swing_taken && std::none_of(taken_modes.begin() + 1, taken_modes.end(), [&](const Mode* m) {
             return static_cast<int>(m->scans.size()) >= options_.long_seen_scans;
           })) {

@@ -233,6 +233,15 @@ void ExpectEveryTarget(const MappingEvaluation& e) {
   EXPECT_LE(e.spurious_occupied_fraction, 0.01);
 }
 
+// One true door of a world: detectable, found, hinge and length within 5 cm.
+void ExpectFoundWithinFiveCentimetres(const MappingEvaluation& e, const std::string& id) {
+  const DoorRow row = RowOf(e, id);
+  EXPECT_TRUE(row.detectable) << id;
+  EXPECT_FALSE(row.found.empty()) << id;
+  EXPECT_LT(row.hinge_error_m, 0.05) << id;
+  EXPECT_LT(row.length_error_m, 0.05) << id;
+}
+
 TEST(DoorMapperTest, APieceOfWallAtTheHingeIsNotALeafAngle) {
   // Doors seen only open, at two angles, with the wall behind the hinge in
   // view: a leaf-long piece of that wall seen from the hinge is a candidate
@@ -388,11 +397,7 @@ TEST(DoorMapperTest, ALeafSeenSwingingGivesTheAngleItSwungFrom) {
   MapperOptions no_swing;
   no_swing.swing_min_views = 0;
   const MappedWorld w = MapRandomWorld(313);
-  const DoorRow& r3 = RowOf(w.eval, "r3");
-  ASSERT_TRUE(r3.detectable);
-  EXPECT_FALSE(r3.found.empty());
-  EXPECT_LT(r3.hinge_error_m, 0.05);
-  EXPECT_LT(r3.length_error_m, 0.05);
+  ExpectFoundWithinFiveCentimetres(w.eval, "r3");
   EXPECT_EQ(w.eval.false_doors, 0);
   EXPECT_TRUE(RowOf(MapRandomWorld(313, no_swing).eval, "r3").found.empty());
 }
@@ -405,11 +410,7 @@ TEST(DoorMapperTest, ALeafSeenSwingingInPolygonEdgesAloneHasAHinge) {
   MapperOptions dynamic_only = noisy;
   dynamic_only.swing_hypotheses = false;
   const MappedWorld w = MapRandomWorld(314, noisy);
-  const DoorRow& r1 = RowOf(w.eval, "r1");
-  ASSERT_TRUE(r1.detectable);
-  EXPECT_FALSE(r1.found.empty());
-  EXPECT_LT(r1.hinge_error_m, 0.05);
-  EXPECT_LT(r1.length_error_m, 0.05);
+  ExpectFoundWithinFiveCentimetres(w.eval, "r1");
   EXPECT_EQ(w.eval.false_doors, 0);
   EXPECT_TRUE(RowOf(MapRandomWorld(314, dynamic_only).eval, "r1").found.empty());
 }
@@ -423,12 +424,8 @@ TEST(DoorMapperTest, AClosedFlushLeafSeenAsAPieceOfWallIsAWallEdgeThroughTheHing
   MapperOptions leaves_only;
   leaves_only.wall_pieces_as_wall_edges = false;
   const MappedWorld w = MapRandomWorld(262);
-  const DoorRow& r3 = RowOf(w.eval, "r3");
-  ASSERT_TRUE(r3.detectable);
-  EXPECT_FALSE(r3.found.empty());
-  EXPECT_LT(r3.hinge_error_m, 0.05);
-  EXPECT_LT(r3.length_error_m, 0.05);
-  EXPECT_LT(r3.closed_heading_error_rad, 0.1);
+  ExpectFoundWithinFiveCentimetres(w.eval, "r3");
+  EXPECT_LT(RowOf(w.eval, "r3").closed_heading_error_rad, 0.1);
   ExpectEveryTarget(w.eval);
   EXPECT_TRUE(RowOf(MapRandomWorld(262, leaves_only).eval, "r3").found.empty());
 }
