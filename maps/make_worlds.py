@@ -28,14 +28,27 @@ FULL = 1.75         # opening range limit (rad, about 100 deg)
 
 
 class Grid:
-    def __init__(self, x0, y0, x1, y1):
+    def __init__(self, x0, y0, x1, y1, rotation=0.0):
+        """The building's [x0, x1] x [y0, y1]; with a rotation (rad), the
+        building turned that far about the origin, in a grid that holds it."""
+        self.rotation = rotation
+        if rotation:
+            corners = [rotate((x, y), rotation) for x in (x0, x1) for y in (y0, y1)]
+            x0 = math.floor(min(c[0] for c in corners) / RES) * RES
+            y0 = math.floor(min(c[1] for c in corners) / RES) * RES
+            x1 = max(c[0] for c in corners)
+            y1 = max(c[1] for c in corners)
         self.x0, self.y0 = x0, y0
         self.w = int(round((x1 - x0) / RES))
         self.h = int(round((y1 - y0) / RES))
         self.cells = [[UNKNOWN] * self.w for _ in range(self.h)]  # row 0 = min y
 
     def rect(self, xa, ya, xb, yb, value):
-        """Sets every cell whose centre lies inside [xa, xb] x [ya, yb]."""
+        """Sets every cell whose centre lies inside [xa, xb] x [ya, yb] (of
+        the building, turned with it)."""
+        if self.rotation:
+            self._turned_rect(min(xa, xb), min(ya, yb), max(xa, xb), max(ya, yb), value)
+            return
         for j in range(self.h):
             cy = self.y0 + (j + 0.5) * RES
             if not (min(ya, yb) < cy < max(ya, yb)):
@@ -44,6 +57,22 @@ class Grid:
             for i in range(self.w):
                 cx = self.x0 + (i + 0.5) * RES
                 if min(xa, xb) < cx < max(xa, xb):
+                    row[i] = value
+
+    def _turned_rect(self, xa, ya, xb, yb, value):
+        corners = [rotate((x, y), self.rotation) for x in (xa, xb) for y in (ya, yb)]
+        i0 = max(0, int((min(c[0] for c in corners) - self.x0) / RES) - 1)
+        i1 = min(self.w, int((max(c[0] for c in corners) - self.x0) / RES) + 2)
+        j0 = max(0, int((min(c[1] for c in corners) - self.y0) / RES) - 1)
+        j1 = min(self.h, int((max(c[1] for c in corners) - self.y0) / RES) + 2)
+        c, s = math.cos(self.rotation), math.sin(self.rotation)
+        for j in range(j0, j1):
+            cy = self.y0 + (j + 0.5) * RES
+            row = self.cells[j]
+            for i in range(i0, i1):
+                cx = self.x0 + (i + 0.5) * RES
+                bx, by = c * cx + s * cy, -s * cx + c * cy  # in the building's frame
+                if xa < bx < xb and ya < by < yb:
                     row[i] = value
 
     def save(self, name, out_dir=HERE):
@@ -60,6 +89,12 @@ class Grid:
                     "occupied_thresh: 0.65\nfree_thresh: 0.196\n"
                     % (name, RES, self.x0, self.y0))
         os.replace(yaml + ".tmp", yaml)
+
+
+def rotate(p, angle):
+    """p turned by angle (rad) about the origin."""
+    c, s = math.cos(angle), math.sin(angle)
+    return (c * p[0] - s * p[1], s * p[0] + c * p[1])
 
 
 def door(id_, hinge, length, closed_heading, rng):
@@ -322,8 +357,9 @@ def office():
 # and one crossing it. The doors change once while the robot is near the far
 # end; the robot drives there and back.
 # --------------------------------------------------------------------------
-def random_world(seed, out_dir):
+def random_world(seed, out_dir, rotate_deg=0.0):
     rnd = random.Random(seed)
+    rotation = math.radians(rotate_deg)
     L = rnd.choice([14.0, 16.0, 18.0, 20.0, 22.0])
     W = rnd.choice([1.8, 2.0, 2.2, 2.4])
     north_top = round(W + WALL + rnd.uniform(3.5, 4.5), 1)
@@ -338,7 +374,7 @@ def random_world(seed, out_dir):
         return xs + [L]
 
     rooms = {"south": partitions(), "north": partitions()}
-    g = Grid(-1.0, -5.0, L + 1.0, north_top + 1.0)
+    g = Grid(-1.0, -5.0, L + 1.0, north_top + 1.0, rotation)
     building(g, L, W, rooms["south"], rooms["north"], north_top)
     # Furniture deep in the rooms, clear of every door's swing.
     for wall, xs in rooms.items():
@@ -369,7 +405,7 @@ def random_world(seed, out_dir):
         x_hinge = gx0 if hinge_at == "left" else round(gx0 + length, 2)
         spec.append(("r%d" % (len(spec) + 1), wall, x_hinge, length, hinge_at, swing))
     doors = corridor_doors(g, W, spec)
-    name = "random-%d" % seed
+    name = "random-%d" % seed + ("-rot%g" % rotate_deg if rotate_deg else "")
     g.save(name, out_dir)
     speed = 0.5
     t_change = round((L - 2.0) / speed * rnd.uniform(0.85, 1.1), 1)
@@ -399,8 +435,30 @@ def random_world(seed, out_dir):
                 a, b = rnd.choice([(0.0, b), (a, 0.0)])  # closed at one of them
         a, b = round(sign * a, 4), round(sign * b, 4)
         s["doors"].append(dict(d, angle=a, schedule=[[0.0, a], [t_change, b]]))
+    if rotation:
+        turn_scenario(s, rotation)
+        s["description"] = s["description"][:-2] + " --rotate %g)." % rotate_deg
     write_json(name + ".scenario.json", s, out_dir)
     return os.path.join(out_dir, name + ".scenario.json")
+
+
+def turn_scenario(s, rotation):
+    """Turns a scenario's doors, robot, route and people with its building."""
+    def turned(p):
+        q = rotate(p, rotation)
+        return [round(q[0], 3), round(q[1], 3)]
+
+    def heading(a):
+        return round(math.atan2(math.sin(a + rotation), math.cos(a + rotation)), 6)
+
+    for d in s["doors"]:
+        d["hinge"] = turned(d["hinge"])
+        d["closed_heading"] = heading(d["closed_heading"])
+    x, y, theta = s["robot"]["start"]
+    s["robot"]["start"] = turned((x, y)) + [heading(theta)]
+    s["route"] = [turned(p) for p in s["route"]]
+    for person in s["people"]:
+        person["path"] = [turned(p) for p in person["path"]]
 
 
 if __name__ == "__main__":
@@ -408,10 +466,13 @@ if __name__ == "__main__":
     parser.add_argument("--random", type=int, metavar="SEED",
                         help="write the random mapping world SEED (random-SEED.*) instead")
     parser.add_argument("--out", default=HERE, help="directory for --random (default: maps/)")
+    parser.add_argument("--rotate", type=float, default=0.0, metavar="DEG",
+                        help="with --random: turn the building this far about the origin "
+                             "(walls off the grid's axes; written as random-SEED-rotDEG.*)")
     args = parser.parse_args()
     if args.random is not None:
         os.makedirs(args.out, exist_ok=True)
-        print(random_world(args.random, args.out))
+        print(random_world(args.random, args.out, args.rotate))
     else:
         doors = corridor()
         corridor_scenarios(doors)
