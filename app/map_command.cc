@@ -59,6 +59,7 @@ nlohmann::json EvaluationJson(const mapping::MappingEvaluation& e) {
           {"length_error_m", e.length_error_m},
           {"range_error_rad", e.range_error_rad},
           {"spurious_occupied_fraction", e.spurious_occupied_fraction},
+          {"spurious_detached_fraction", e.spurious_detached_fraction},
           {"per_door", per_door}};
 }
 
@@ -165,11 +166,12 @@ int RunMap(const MapArgs& args) {
   if (scenario) {
     const auto& e = report["evaluation"];
     std::printf("truth: %d doors, %d detectable, %d matched, %d missed, %d false; hinge %.3f m, "
-                "length %.3f m, range %.3f rad, spurious occupied %.2f %%\n",
+                "length %.3f m, range %.3f rad, spurious occupied %.2f %% (%.2f %% detached from walls)\n",
                 e["true_doors"].get<int>(), e["detectable_doors"].get<int>(), e["matched"].get<int>(),
                 e["missed"].get<int>(), e["false_doors"].get<int>(), e["hinge_error_m"].get<double>(),
                 e["length_error_m"].get<double>(), e["range_error_rad"].get<double>(),
-                100.0 * e["spurious_occupied_fraction"].get<double>());
+                100.0 * e["spurious_occupied_fraction"].get<double>(),
+                100.0 * e["spurious_detached_fraction"].get<double>());
   }
   return 0;
 }

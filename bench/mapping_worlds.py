@@ -8,13 +8,15 @@ simulate` drives it there and back, `doornav map --truth` maps it. Prints one
 row per world and per setting, and the worst door errors.
 
   bench/mapping_worlds.py --doornav build/app/doornav --seeds 1-20 [--noise]
-                          [--noise-seed N] [--grid-offset M] [--check] [--json R]
-                          [--work DIR]
+                          [--noise-seed N] [--grid-offset M] [--rotate DEG] [--check]
+                          [--json R] [--work DIR]
 
 --noise-seed picks the pose noise's draws (doornav map --noise-seed; default 1).
 --grid-offset shifts the mapping grid off the truth's cells (doornav map
 --grid-offset; the spurious fraction is then not meaningful: cells straddle
 the truth's).
+--rotate turns every world's building that far about the origin
+(make_worlds.py --rotate: walls off the grid's axes).
 --check exits 1 unless, in every world, every detectable door is matched, no
 door is false, every hinge and length error is <= 0.05 m, and (without pose
 noise) the spurious occupied fraction is <= --max-spurious (default 0.01).
@@ -58,6 +60,7 @@ def main():
     p.add_argument("--noise", action="store_true", help="also map with 2 cm / 0.5 deg pose noise")
     p.add_argument("--noise-seed", type=int, default=1, help="seed of the pose noise (doornav map --noise-seed)")
     p.add_argument("--grid-offset", type=float, default=0.0, help="doornav map --grid-offset (m)")
+    p.add_argument("--rotate", type=float, default=0.0, help="turn each building this far (deg; make_worlds.py --rotate)")
     p.add_argument("--check", action="store_true", help="exit 1 when a target is missed")
     p.add_argument("--max-spurious", type=float, default=0.01)
     p.add_argument("--json", help="write every row here")
@@ -68,18 +71,19 @@ def main():
     rows, failures = [], []
     noise = NOISE + ["--noise-seed", str(args.noise_seed)]
     settings = [("none", [])] + ([("2 cm, 0.5 deg", noise)] if args.noise else [])
-    print("| world | pose noise | detectable | matched | false | worst hinge | worst length | closed heading > 0.1 rad | spurious |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("| world | pose noise | detectable | matched | false | worst hinge | worst length | closed heading > 0.1 rad | spurious | detached |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for seed in args.seeds:
         scenario = run([sys.executable, os.path.join(ROOT, "maps", "make_worlds.py"),
-                        "--random", str(seed), "--out", work]).strip()
-        log = os.path.join(work, "random-%d.jsonl" % seed)
+                        "--random", str(seed), "--rotate", str(args.rotate), "--out", work]).strip()
+        world = os.path.basename(scenario)[:-len(".scenario.json")]
+        log = os.path.join(work, world + ".jsonl")
         # simulate exits 1 when the robot touched someone (the person crossing
         # the corridor walks into it; the robot stops and waits): fine here.
         run([args.doornav, "simulate", scenario, "--out", log],
             ok=lambda r: r.returncode == 0 or (r.returncode == 1 and "route finished" in r.stdout))
         for label, extra in settings:
-            out = os.path.join(work, "map-%d-%s" % (seed, "noisy" if extra else "clean"))
+            out = os.path.join(work, "map-%s-%s" % (world, "noisy" if extra else "clean"))
             run([args.doornav, "map", log, "--out", out, "--truth", scenario, "--json", out + ".json",
                  "--grid-offset", str(args.grid_offset)] + extra)
             with open(out + ".json") as f:
@@ -88,15 +92,17 @@ def main():
             hinge = max([d["hinge_error_m"] for d in found], default=0.0)
             length = max([d["length_error_m"] for d in found], default=0.0)
             closed_off = sum(1 for d in found if d["closed_heading_error_rad"] > 0.1)
-            row = {"seed": seed, "pose_noise": label, "detectable": r["detectable_doors"],
+            row = {"seed": seed, "world": world, "pose_noise": label, "detectable": r["detectable_doors"],
                    "matched_detectable": sum(1 for d in r["per_door"] if d["detectable"] and "found" in d),
                    "false_doors": r["false_doors"], "worst_hinge_error_m": hinge,
                    "worst_length_error_m": length, "closed_heading_off": closed_off, "found": len(found),
-                   "spurious_occupied_fraction": r["spurious_occupied_fraction"]}
+                   "spurious_occupied_fraction": r["spurious_occupied_fraction"],
+                   "spurious_detached_fraction": r["spurious_detached_fraction"]}
             rows.append(row)
-            print("| random-%d | %s | %d | %d | %d | %.3f m | %.3f m | %d of %d | %.2f %% |" % (
-                seed, label, row["detectable"], row["matched_detectable"], row["false_doors"], hinge, length,
-                closed_off, len(found), 100 * row["spurious_occupied_fraction"]))
+            print("| %s | %s | %d | %d | %d | %.3f m | %.3f m | %d of %d | %.2f %% | %.2f %% |" % (
+                world, label, row["detectable"], row["matched_detectable"], row["false_doors"], hinge, length,
+                closed_off, len(found), 100 * row["spurious_occupied_fraction"],
+                100 * row["spurious_detached_fraction"]))
             why = []
             if row["matched_detectable"] < row["detectable"]:
                 why.append("missed %d" % (row["detectable"] - row["matched_detectable"]))
@@ -107,7 +113,7 @@ def main():
             if not extra and row["spurious_occupied_fraction"] > args.max_spurious:
                 why.append("spurious %.2f %%" % (100 * row["spurious_occupied_fraction"]))
             if why:
-                failures.append("random-%d (%s): %s" % (seed, label, ", ".join(why)))
+                failures.append("%s (%s): %s" % (world, label, ", ".join(why)))
     if args.json:
         with open(args.json + ".tmp", "w") as f:
             json.dump({"worlds": rows, "failures": failures}, f, indent=1)

@@ -97,7 +97,7 @@ MappingEvaluation Evaluate(const DoorMap& dm, const Scenario& s, const Occupancy
     if (e.doors[k].detectable) continue;
     for (double a = lo[k]; a <= hi[k] + 1e-9; a += 0.02) static_parts.push_back(d.Leaf(a));
   }
-  long occupied = 0, spurious = 0;
+  long occupied = 0, spurious = 0, detached = 0;
   for (int y = 0; y < dm.grid.height(); ++y) {
     for (int x = 0; x < dm.grid.width(); ++x) {
       if (dm.grid.State(CellIndex{x, y}) != CellState::kOccupied) continue;
@@ -108,10 +108,20 @@ MappingEvaluation Evaluate(const DoorMap& dm, const Scenario& s, const Occupancy
       for (const Segment& part : static_parts) {
         on_static_part = on_static_part || PointSegmentDistance(p, part) < 1.5 * dm.grid.resolution();
       }
-      spurious += !on_static_part;
+      if (on_static_part) continue;
+      ++spurious;
+      bool beside_wall = false;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Vec2 q = p + dm.grid.resolution() * Vec2(dx, dy);
+          beside_wall = beside_wall || truth_grid.StateAt(q) == CellState::kOccupied;
+        }
+      }
+      detached += !beside_wall;
     }
   }
   e.spurious_occupied_fraction = occupied ? static_cast<double>(spurious) / occupied : 0.0;
+  e.spurious_detached_fraction = occupied ? static_cast<double>(detached) / occupied : 0.0;
   return e;
 }
 

@@ -32,6 +32,11 @@ struct MappingEvaluation {
   // Cells occupied in ours that are free in the true static map, over all
   // cells occupied in ours.
   double spurious_occupied_fraction = 0.0;
+  // Of those, the cells none of whose 8 neighbours is occupied in the true
+  // static map (over all cells occupied in ours): phantom obstacles, where
+  // the rest thicken a wall by a cell (registration error around the
+  // corners of a wall off the grid's axes, make_worlds.py --rotate).
+  double spurious_detached_fraction = 0.0;
   std::vector<DoorRow> doors;
 };
 

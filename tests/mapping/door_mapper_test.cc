@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <utility>
 
 #include <nlohmann/json.hpp>
@@ -694,6 +695,52 @@ TEST(DoorMapperTest, HingeCellsAreNotSpuriousButCellsBesideThemAre) {
   ASSERT_EQ(s.doors[0].angle_rad, 0.0);
   EXPECT_GT(spurious_with(d1.hinge + 0.15 * Vec2(-std::sin(d1.closed_heading_rad), std::cos(d1.closed_heading_rad))),
             0.0);
+}
+
+TEST(DoorMapperTest, SpuriousCellsBesideAWallAreNotDetached) {
+  // Of two spurious cells, one free cell touching a wall (a wall thickened
+  // by a cell) and one with no wall within three cells (a phantom
+  // obstacle), only the second is detached. Both lie 1.5 m or more from
+  // every hinge, off every door's leaf.
+  const Scenario s = LoadScenario(SourcePath("maps/corridor-mapping.scenario.json"));
+  const RosMap truth = LoadRosMap(s.map_file);
+  const OccupancyGrid& g = truth.grid;
+  auto far_from_doors = [&](const CellIndex& c) {
+    for (const auto& d : s.doors) {
+      if ((g.CellToWorld(c) - d.door.hinge).norm() < 1.5) return false;
+    }
+    return true;
+  };
+  auto occupied_within = [&](const CellIndex& c, int r) {
+    for (int dy = -r; dy <= r; ++dy) {
+      for (int dx = -r; dx <= r; ++dx) {
+        const CellIndex n{c.x + dx, c.y + dy};
+        if (g.InBounds(n) && g.State(n) == CellState::kOccupied) return true;
+      }
+    }
+    return false;
+  };
+  std::optional<CellIndex> beside, alone;
+  for (int y = 3; y + 3 < g.height(); ++y) {
+    for (int x = 3; x + 3 < g.width(); ++x) {
+      const CellIndex c{x, y};
+      if (g.State(c) != CellState::kFree || !far_from_doors(c)) continue;
+      if (!beside && occupied_within(c, 1)) beside = c;
+      if (!alone && !occupied_within(c, 3)) alone = c;
+    }
+  }
+  ASSERT_TRUE(beside && alone);
+  auto evaluate_with = [&](const CellIndex& c) {
+    DoorMap dm;
+    dm.grid = g;
+    dm.grid.SetState(c, CellState::kOccupied);
+    return Evaluate(dm, s, g, {}, 0.35);
+  };
+  const MappingEvaluation wall = evaluate_with(*beside), phantom = evaluate_with(*alone);
+  EXPECT_GT(wall.spurious_occupied_fraction, 0.0);
+  EXPECT_EQ(wall.spurious_detached_fraction, 0.0);
+  EXPECT_GT(phantom.spurious_occupied_fraction, 0.0);
+  EXPECT_EQ(phantom.spurious_detached_fraction, phantom.spurious_occupied_fraction);
 }
 
 TEST(DoorMapperTest, ANearlyClosedLeafIsFoundFromItsDynamicFarHalfExtendedToTheHinge) {
