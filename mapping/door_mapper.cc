@@ -84,6 +84,7 @@ DoorMapper::DoorMapper(const Vec2& min_corner, const Vec2& max_corner, const Map
   hits_.assign(n, 0);
   crossings_.assign(n, 0);
   crossed_scan_.assign(n, -1);
+  if (options_.grid_hit_log_odds > 0) grid_log_odds_.assign(n, 0.0f);
   if (options.dynamic_freed) {
     dyn_log_odds_.assign(n, 0.0f);
     dyn_sum_x_.assign(n, 0.0f);
@@ -104,6 +105,11 @@ void DoorMapper::UpdateCell(int i, float delta, std::vector<int>* went_low) {
   const float after = std::clamp(before + delta, static_cast<float>(-options_.clamp_log_odds),
                                  static_cast<float>(options_.clamp_log_odds));
   grid_.set_log_odds(i, after);
+  if (!grid_log_odds_.empty()) {
+    float& g = grid_log_odds_[i];
+    g = std::clamp(g + (delta > 0 ? static_cast<float>(options_.grid_hit_log_odds) : delta),
+                   static_cast<float>(-options_.clamp_log_odds), static_cast<float>(options_.clamp_log_odds));
+  }
   if (delta < 0) {
     flags_[i] |= kCrossed;
     ++crossings_[i];
@@ -411,6 +417,7 @@ void DoorMapper::StartSecondPass() {
   std::fill(crossings_.begin(), crossings_.end(), 0);
   std::fill(crossed_scan_.begin(), crossed_scan_.end(), -1);  // (scans count from 0 again)
   std::fill(dyn_log_odds_.begin(), dyn_log_odds_.end(), 0.0f);
+  std::fill(grid_log_odds_.begin(), grid_log_odds_.end(), 0.0f);
   std::fill(dyn_sum_x_.begin(), dyn_sum_x_.end(), 0.0f);
   std::fill(dyn_sum_y_.begin(), dyn_sum_y_.end(), 0.0f);
   std::fill(dyn_hits_.begin(), dyn_hits_.end(), 0);
@@ -1425,6 +1432,15 @@ DoorMap DoorMapper::Finish() const {
   std::vector<std::pair<double, double>> swept;
   dm.doors = ExtractDoors(&swept);
   dm.grid = grid_;
+  // The finished grid's own layer (MapperOptions::grid_hit_log_odds).
+  if (!grid_log_odds_.empty()) {
+    const float up = static_cast<float>(options_.hit_log_odds / options_.grid_hit_log_odds);
+    const float clamp = static_cast<float>(options_.clamp_log_odds);
+    for (size_t i = 0; i < grid_log_odds_.size(); ++i) {
+      const float g = grid_log_odds_[i];
+      dm.grid.set_log_odds(static_cast<int>(i), g > 0 ? std::min(g * up, clamp) : g);
+    }
+  }
   // Behind a surface: cells no beam ever crossed that hold a few stray hits
   // beside a neighbour with many (the tail of the registration error pushes
   // end points through thin walls) are not known to be occupied.
@@ -1432,7 +1448,7 @@ DoorMap DoorMapper::Finish() const {
     for (int y = 1; y + 1 < grid_.height(); ++y) {
       for (int x = 1; x + 1 < grid_.width(); ++x) {
         const int i = y * grid_.width() + x;
-        if ((flags_[i] & kCrossed) || grid_.State(i) != CellState::kOccupied) continue;
+        if ((flags_[i] & kCrossed) || dm.grid.State(i) != CellState::kOccupied) continue;
         int most = 0;
         for (int dy = -1; dy <= 1; ++dy) {
           for (int dx = -1; dx <= 1; ++dx) most = std::max<int>(most, hits_[i + dy * grid_.width() + dx]);

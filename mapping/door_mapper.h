@@ -24,6 +24,21 @@ struct MapperOptions {
   double hit_log_odds = 0.85;
   double miss_log_odds = -0.6;
   double clamp_log_odds = 2.0;
+  // Beyond the paper: the finished grid is a second log-odds layer fed the
+  // same observations, a hit weighing what a miss does (0: hit_log_odds
+  // alone, one layer). The detector's layer marks a cell once its returns
+  // reach 41 % of the beams that get to it (0.6 / 1.45), which is quick to
+  // see a leaf or a wall. In the finished grid a cell is occupied when its
+  // returns have outnumbered the beams crossing it by one (the layer's
+  // positive side is scaled by hit_log_odds / grid_hit_log_odds, so a net
+  // hit reads as one hit). Registration error moves end points around the
+  // corners of a wall that lies off the grid's axes (a staircase of cells)
+  // into the free cells beside it: on 40 buildings turned 30 deg with pose
+  // noise, 1.34 % spurious cells at the median, over 1 % in 25; with this,
+  // 0.63 % and 9 (turned 10 deg: 1.01 -> 0.44 %, 20 -> 2). Door results
+  // are the same; 0.1-0.4 % of the wall cells next to free space become
+  // unknown.
+  double grid_hit_log_odds = 0.6;
   // A return marks the cell this far beyond its end point along the beam.
   // Registration error scatters end points in front of a surface as often as
   // behind it; the cell behind the face is the surface's own.
@@ -504,6 +519,9 @@ class DoorMapper {
   // The same for the dynamic measurements in transient cells: their own
   // log-odds, mean point, count, and the scans of the first and last.
   std::vector<float> dyn_log_odds_, dyn_sum_x_, dyn_sum_y_;
+  // The finished grid's layer (MapperOptions::grid_hit_log_odds; empty
+  // when there is none).
+  std::vector<float> grid_log_odds_;
   std::vector<uint16_t> dyn_hits_;
   std::vector<int> dyn_first_scan_, dyn_last_scan_;
   std::vector<LeafCandidate> candidates_;

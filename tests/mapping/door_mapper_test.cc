@@ -197,13 +197,16 @@ INSTANTIATE_TEST_SUITE_P(Worlds, MappingWorldTest,
 
 // A world of maps/make_worlds.py --random SEED, written to the test's
 // temporary directory, mapped as MapWorld maps a shipped one.
-MappedWorld MapRandomWorld(int seed, const MapperOptions& o = {}) {
-  const std::string dir = ::testing::TempDir() + "doornav_random_" + std::to_string(seed);
+// rotate_deg (whole degrees) turns the building (make_worlds.py --rotate).
+MappedWorld MapRandomWorld(int seed, const MapperOptions& o = {}, int rotate_deg = 0) {
+  const std::string name =
+      "random-" + std::to_string(seed) + (rotate_deg ? "-rot" + std::to_string(rotate_deg) : std::string());
+  const std::string dir = ::testing::TempDir() + "doornav_" + name;
   std::filesystem::create_directories(dir);
   const std::string cmd = "python3 " + SourcePath("maps/make_worlds.py") + " --random " + std::to_string(seed) +
-                          " --out " + dir + " > /dev/null";
+                          " --rotate " + std::to_string(rotate_deg) + " --out " + dir + " > /dev/null";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
-  return MapScenario(LoadScenario(dir + "/random-" + std::to_string(seed) + ".scenario.json"), o);
+  return MapScenario(LoadScenario(dir + "/" + name + ".scenario.json"), o);
 }
 
 // The largest of one error (a DoorRow member) over the doors found.
@@ -592,6 +595,8 @@ TEST(DoorMapperTest, CellsBeamsMostlyCrossedAreFreeWhateverTheirLastHits) {
   noisy.seed = 3;
   MapperOptions last_word = noisy;
   last_word.min_hit_fraction = 0.0;
+  // (The finished grid's own layer, alone, mends it too: off here.)
+  noisy.grid_hit_log_odds = last_word.grid_hit_log_odds = 0.0;
   const MappedWorld counted = MapRandomWorld(89, noisy);
   const MappedWorld clamped = MapRandomWorld(89, last_word);
   EXPECT_LE(counted.eval.spurious_occupied_fraction, 0.01);
@@ -605,6 +610,29 @@ TEST(DoorMapperTest, CellsBeamsMostlyCrossedAreFreeWhateverTheirLastHits) {
   }
   EXPECT_GE(freed, 8);
   ExpectEveryTarget(counted.eval);
+}
+
+TEST(DoorMapperTest, TheFinishedGridWeighsAHitAsAMissSoTurnedWallsStayThin) {
+  // random-402 turned 30 deg, with pose noise: its walls lie across the
+  // cells, and registration error moves end points around the corners of
+  // their staircase into the free cells beside it. In the detector's layer
+  // a cell is occupied once 41 % of its beams end in it; in the finished
+  // grid's own layer, once its returns outnumber the beams crossing it.
+  // The doors are the detector's either way.
+  const MapperOptions layered = WithPoseNoise();
+  MapperOptions one_layer = layered;
+  one_layer.grid_hit_log_odds = 0.0;
+  const MappedWorld thin = MapRandomWorld(402, layered, 30);
+  const MappedWorld thick = MapRandomWorld(402, one_layer, 30);
+  EXPECT_GT(thick.eval.spurious_occupied_fraction, 0.01);
+  EXPECT_LE(thin.eval.spurious_occupied_fraction, 0.01);
+  EXPECT_LT(thin.eval.spurious_occupied_fraction, 0.8 * thick.eval.spurious_occupied_fraction);
+  ASSERT_EQ(thin.map.doors.size(), thick.map.doors.size());
+  for (size_t k = 0; k < thin.map.doors.size(); ++k) {
+    EXPECT_EQ(thin.map.doors[k].hinge, thick.map.doors[k].hinge);
+    EXPECT_EQ(thin.map.doors[k].length_m, thick.map.doors[k].length_m);
+  }
+  ExpectEveryTarget(thin.eval);
 }
 
 TEST(DoorMapperTest, TheRegistrationsPositionPriorKeepsWallsAcrossTheCorridorThin) {
