@@ -102,13 +102,12 @@ DoorMapper::DoorMapper(const Vec2& min_corner, const Vec2& max_corner, const Map
 
 void DoorMapper::UpdateCell(int i, float delta, std::vector<int>* went_low) {
   const float before = grid_.log_odds(i);
-  const float after = std::clamp(before + delta, static_cast<float>(-options_.clamp_log_odds),
-                                 static_cast<float>(options_.clamp_log_odds));
+  const float clamp = static_cast<float>(options_.clamp_log_odds);
+  const float after = std::clamp(before + delta, -clamp, clamp);
   grid_.set_log_odds(i, after);
   if (!grid_log_odds_.empty()) {
     float& g = grid_log_odds_[i];
-    g = std::clamp(g + (delta > 0 ? static_cast<float>(options_.grid_hit_log_odds) : delta),
-                   static_cast<float>(-options_.clamp_log_odds), static_cast<float>(options_.clamp_log_odds));
+    g = std::clamp(g + (delta > 0 ? static_cast<float>(options_.grid_hit_log_odds) : delta), -clamp, clamp);
   }
   if (delta < 0) {
     flags_[i] |= kCrossed;
@@ -123,7 +122,7 @@ void DoorMapper::UpdateCell(int i, float delta, std::vector<int>* went_low) {
   // load from dyn_hits_.)
   if (delta < 0 && (flags_[i] & kTransient) && !dyn_hits_.empty() && dyn_hits_[i] > 0) {
     float& d = dyn_log_odds_[i];
-    d = std::max(d + delta, static_cast<float>(-options_.clamp_log_odds));
+    d = std::max(d + delta, -clamp);
     if (Prob(d) < options_.low_probability) {
       const bool held = dyn_last_scan_[i] - dyn_first_scan_[i] >= options_.freed_min_held_scans;
       if ((flags_[i] & kDynamicSeenOccupied) && held) {

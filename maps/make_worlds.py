@@ -46,20 +46,8 @@ class Grid:
     def rect(self, xa, ya, xb, yb, value):
         """Sets every cell whose centre lies inside [xa, xb] x [ya, yb] (of
         the building, turned with it)."""
-        if self.rotation:
-            self._turned_rect(min(xa, xb), min(ya, yb), max(xa, xb), max(ya, yb), value)
-            return
-        for j in range(self.h):
-            cy = self.y0 + (j + 0.5) * RES
-            if not (min(ya, yb) < cy < max(ya, yb)):
-                continue
-            row = self.cells[j]
-            for i in range(self.w):
-                cx = self.x0 + (i + 0.5) * RES
-                if min(xa, xb) < cx < max(xa, xb):
-                    row[i] = value
-
-    def _turned_rect(self, xa, ya, xb, yb, value):
+        xa, xb = min(xa, xb), max(xa, xb)
+        ya, yb = min(ya, yb), max(ya, yb)
         corners = [rotate((x, y), self.rotation) for x in (xa, xb) for y in (ya, yb)]
         i0 = max(0, int((min(c[0] for c in corners) - self.x0) / RES) - 1)
         i1 = min(self.w, int((max(c[0] for c in corners) - self.x0) / RES) + 2)
