@@ -1127,11 +1127,27 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
         hi = std::max(hi, rel);
         taken_modes.push_back(&m);
       }
+      // Whether a set of angles is min_angle_diff_rad wide over the first and
+      // those seen in more than one view (MapperOptions::min_angle_views; or
+      // a freed line that was free, held the leaf and was free again).
+      auto reaches_apart = [&](const std::vector<const Mode*>& set) {
+        double l = 0.0, h = 0.0;
+        for (const Mode* t : set) {
+          if (t != set.front() && static_cast<int>(t->members.size()) < options_.min_angle_views &&
+              t->free_held_free == 0) {
+            continue;
+          }
+          const double rel = AngleDiff(t->heading, ref);
+          l = std::min(l, rel);
+          h = std::max(h, rel);
+        }
+        return h - l >= options_.min_angle_diff_rad;
+      };
       // Seen together with an angle taken before it, a static angle is left
       // out; but the taken one may be the structure and it the leaf. Of the
       // two, the one with which the door lines up with its wall the better
       // stays (MapperOptions::swap_by_closed_score).
-      if (options_.swap_by_closed_score) {
+      if (options_.swap_by_closed_score || options_.drop_by_closed_score) {
         // The range of a set of angles, relative to ref.
         auto range_of = [&](const std::vector<const Mode*>& set, double* l, double* h) {
           *l = *h = 0.0;
@@ -1157,7 +1173,10 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
         };
         double current = -1.0;  // the taken set's closed_fit, once needed
         for (const Mode& m : modes) {
-          if (m.dynamic > 0 || std::find(taken_modes.begin(), taken_modes.end(), &m) != taken_modes.end()) continue;
+          if (!options_.swap_by_closed_score || m.dynamic > 0 ||
+              std::find(taken_modes.begin(), taken_modes.end(), &m) != taken_modes.end()) {
+            continue;
+          }
           std::vector<const Mode*> conflicts;
           for (const Mode* t : taken_modes) {
             if (shares(m, *t)) conflicts.push_back(t);
@@ -1178,6 +1197,37 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
             current = score;
           }
         }
+        // A static angle taken may be the wall behind the hinge of a door
+        // never seen closed (MapperOptions::drop_by_closed_score): the door
+        // closed opposite it, beyond the other angles, lines up with its
+        // wall the better.
+        const double band = 0.5 * grid_.resolution();
+        for (size_t k = 1; options_.drop_by_closed_score && k < taken_modes.size();) {
+          const Mode* m = taken_modes[k];
+          std::vector<const Mode*> alt = taken_modes;
+          alt.erase(alt.begin() + static_cast<std::ptrdiff_t>(k));
+          double l, h;
+          range_of(alt, &l, &h);
+          const double rel = AngleDiff(m->heading, ref);
+          const double closed = rel > 0 ? rel - M_PI : rel + M_PI;  // relative to ref
+          const bool opposite = rel > h ? closed < l && h - closed <= options_.max_rotation_rad
+                                        : rel < l && closed > h && closed - l <= options_.max_rotation_rad;
+          if (m->dynamic > 0 || !reaches_apart(alt) || !opposite) {
+            ++k;
+            continue;
+          }
+          double score = 0.0;
+          for (double d = -options_.mode_tolerance_rad; d <= options_.mode_tolerance_rad + 1e-9; d += 0.02) {
+            score = std::max(score, ClosedScore(centre, NormalizeAngle(ref + closed + d), length, band));
+          }
+          if (current < 0) current = closed_fit(taken_modes);
+          if (score >= current + options_.closed_score_margin) {
+            taken_modes = alt;
+            current = closed_fit(alt);
+          } else {
+            ++k;
+          }
+        }
         range_of(taken_modes, &lo, &hi);
       }
       // The leaf seen swinging past the angles taken (FindSwing): its
@@ -1195,19 +1245,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       if (span < options_.min_angle_diff_rad) return false;
       // The two angles apart: seen in more than one view each (or a freed
       // line that was free, held the leaf and was free again).
-      if (options_.min_angle_views > 1) {
-        double l = 0.0, h = 0.0;
-        for (const Mode* t : taken_modes) {
-          if (t != taken_modes.front() && static_cast<int>(t->members.size()) < options_.min_angle_views &&
-              t->free_held_free == 0) {
-            continue;
-          }
-          const double rel = AngleDiff(t->heading, ref);
-          l = std::min(l, rel);
-          h = std::max(h, rel);
-        }
-        if (h - l < options_.min_angle_diff_rad) return false;
-      }
+      if (!reaches_apart(taken_modes)) return false;
       const bool swing_taken = taken_modes.back() == &swing;
       if (few_dynamic && !swing_taken && std::none_of(taken_modes.begin() + 1, taken_modes.end(), [&](const Mode* m) {
             return static_cast<int>(m->scans.size()) >= options_.long_seen_scans;

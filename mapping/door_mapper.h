@@ -216,6 +216,25 @@ struct MapperOptions {
   // hypothesis, with the first angle's length) by closed_score_margin more
   // than the taken one, the two are swapped. false: the first taken stays.
   bool swap_by_closed_score = true;
+  // A static angle taken (not the first) may be the wall behind the hinge
+  // of a door never seen closed: a leaf-long pier between two doorways,
+  // seen in leaf-length polygon edges that end in the next doorway. It is
+  // left out when the door closed opposite it (its heading + pi, within
+  // mode_tolerance_rad), beyond the other angles and within the rotation
+  // bound, lines up with its wall (ClosedScore) by closed_score_margin more
+  // than the angles taken do. Held-out random-429 turned 30 deg: r5 (seen at
+  // 0.89 and 1.53 rad, never closed) took the pier, 2.25 rad from its first
+  // angle, as its far extreme: closed heading 0.91 rad off, length 0.23 m,
+  // the pier cut out of the grid; closed opposite it the door scores 14
+  // against 5. The angles left must still make a door (min_angle_views);
+  // without that, random-275's r5 (draw 1), seen open in 9 views and closed
+  // in 40, with two views of its swing between, lost its open angle, and
+  // the swing's views, one each, made the range (hinge 0.013 -> 0.027 m).
+  // (Without
+  // "opposite", any static angle whose removal let the closed fit reach a
+  // better heading went: random-11's r3 lost its open angle to a heading
+  // into its wall, 2.06 rad beyond the closed one.) false: kept.
+  bool drop_by_closed_score = true;
   // Seen-occupied cells that turned free are collected over this many scans,
   // and each group of them (Eq. 1) is lined once none has been added to it
   // for freed_settle_scans (the whole leaf, not its first 0.5 m; a group

@@ -320,6 +320,34 @@ TEST(DoorMapperTest, OfTwoAnglesSeenTogetherTheOneThatLinesUpTheDoorIsTheLeaf) {
   EXPECT_GT(WorstError(MapRandomWorld(191, first_stays).eval, &DoorRow::hinge_error_m), 0.05);
 }
 
+TEST(DoorMapperTest, AnAngleTheDoorLinesUpWorseWithIsLeftOut) {
+  // random-429 turned 30 deg: r5 is seen open at 0.89 and 1.53 rad, never
+  // closed, and the 1.06 m of wall between its hinge and the next doorway's
+  // is seen from the corridor as leaf-length polygon edges ending in that
+  // doorway, never with the leaf. Taken as a third angle, 2.25 rad from the
+  // first, it made the range's far extreme; the closed heading came out
+  // 0.91 rad off, the length 0.23 m, and 18 cells of the pier were cut
+  // out. Without it the door lines up with its wall beyond its first
+  // angle, as it stands.
+  const MappedWorld w = MapRandomWorld(429, {}, 30);
+  ExpectFoundWithinFiveCentimetres(w.eval, "r5");
+  EXPECT_LE(RowOf(w.eval, "r5").closed_heading_error_rad, 0.1);
+  EXPECT_LE(RowOf(w.eval, "r5").range_error_rad, 0.1);
+  ExpectEveryTarget(w.eval);
+  MapperOptions kept;
+  kept.drop_by_closed_score = false;
+  const DoorRow without = RowOf(MapRandomWorld(429, kept, 30).eval, "r5");
+  EXPECT_GT(without.length_error_m, 0.1);
+  EXPECT_GT(without.closed_heading_error_rad, 0.5);
+  // The angles left must still make a door: random-275's r5 (pose noise),
+  // seen open in 9 views and closed in 40, with one view each of its swing
+  // between, keeps its open angle (hinge 13 mm off; left out, 27 mm, the
+  // range then made by the swing's single views).
+  const DoorRow r5 = RowOf(MapRandomWorld(275, WithPoseNoise()).eval, "r5");
+  EXPECT_FALSE(r5.found.empty());
+  EXPECT_LT(r5.hinge_error_m, 0.02);
+}
+
 TEST(DoorMapperTest, AStrayAngleOfTwoViewsBarelyMovesTheHinge) {
   // random-155's r1: besides its two angles (128 and 216 views) a third of 2
   // dynamic views, beyond its range, whose lines pass 6 cm from the hinge.
