@@ -622,16 +622,20 @@ bool DoorMapper::IsWallPiece(const Vec2& near_end, const Vec2& far_end) const {
   return false;
 }
 
-double DoorMapper::ClosedScore(const Vec2& hinge, double heading, double length, double half_width) const {
+double DoorMapper::ClosedScore(const Vec2& hinge, double heading, double length) const {
   // A closed leaf lines up with its wall: the wall continues behind the hinge
   // and the frame stands just past the free end. Count the points there with
-  // an occupied cell within half_width across the line.
+  // an occupied cell within half a cell across the line. (Over a band a
+  // cell wide: a wall that straddles two rows of cells, as real walls do,
+  // may be occupied in either, and the line alone missed it; with the grid
+  // half a cell off the simulated walls, 81 of 160 doors came out with the
+  // wrong closed heading, and 13 of 40 worlds with a length > 5 cm off;
+  // with the band 2 and 1.)
   const Vec2 u(std::cos(heading), std::sin(heading));
-  const Vec2 n = half_width * Vec2(-u.y(), u.x());
+  const Vec2 n = 0.5 * grid_.resolution() * Vec2(-u.y(), u.x());
   auto occupied = [&](const Vec2& p) {
-    return grid_.StateAt(p) == CellState::kOccupied ||
-           (half_width > 0 && (grid_.StateAt(p + n) == CellState::kOccupied ||
-                               grid_.StateAt(p - n) == CellState::kOccupied));
+    return grid_.StateAt(p) == CellState::kOccupied || grid_.StateAt(p + n) == CellState::kOccupied ||
+           grid_.StateAt(p - n) == CellState::kOccupied;
   };
   int score = 0;
   for (double s = 0.1; s <= 0.4; s += grid_.resolution()) {
@@ -643,15 +647,9 @@ double DoorMapper::ClosedScore(const Vec2& hinge, double heading, double length,
 
 DoorMapper::ClosedFit DoorMapper::FitClosed(const Vec2& hinge, double ref, double lo, double hi,
                                              double length) const {
-  // Scored over a band a cell wide across the line: a wall that straddles
-  // two rows of cells, as real walls do, may be occupied in either, and the
-  // line alone missed it (with the grid half a cell off the simulated
-  // walls, 81 of 160 doors came out with the wrong closed heading, and 13
-  // of 40 worlds with a length > 5 cm off; with the band 2 and 1).
-  const double band = 0.5 * grid_.resolution();
   const double span = hi - lo;
   const double h_lo = NormalizeAngle(ref + lo), h_hi = NormalizeAngle(ref + hi);
-  const double s_lo = ClosedScore(hinge, h_lo, length, band), s_hi = ClosedScore(hinge, h_hi, length, band);
+  const double s_lo = ClosedScore(hinge, h_lo, length), s_hi = ClosedScore(hinge, h_hi, length);
   ClosedFit c;
   if (s_lo >= s_hi) {
     c = {h_lo, 0.0, span};  // opens counter-clockwise
@@ -665,8 +663,8 @@ DoorMapper::ClosedFit DoorMapper::FitClosed(const Vec2& hinge, double ref, doubl
   double best = c.best_score + options_.closed_score_margin;
   for (double a = options_.min_angle_diff_rad / 2; a + span <= options_.max_rotation_rad; a += 0.02) {
     const double beyond_lo = NormalizeAngle(ref + lo - a), beyond_hi = NormalizeAngle(ref + hi + a);
-    const double score_lo = ClosedScore(hinge, beyond_lo, length, band);
-    const double score_hi = ClosedScore(hinge, beyond_hi, length, band);
+    const double score_lo = ClosedScore(hinge, beyond_lo, length);
+    const double score_hi = ClosedScore(hinge, beyond_hi, length);
     c.best_score = std::max({c.best_score, score_lo, score_hi});
     if (score_lo > best) {
       best = score_lo;
@@ -1127,20 +1125,28 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
         hi = std::max(hi, rel);
         taken_modes.push_back(&m);
       }
+      // The range of a set of angles, relative to ref.
+      auto range_of = [&](const std::vector<const Mode*>& set, double* l, double* h) {
+        *l = *h = 0.0;
+        for (const Mode* t : set) {
+          const double rel = AngleDiff(t->heading, ref);
+          *l = std::min(*l, rel);
+          *h = std::max(*h, rel);
+        }
+      };
       // Whether a set of angles is min_angle_diff_rad wide over the first and
       // those seen in more than one view (MapperOptions::min_angle_views; or
       // a freed line that was free, held the leaf and was free again).
       auto reaches_apart = [&](const std::vector<const Mode*>& set) {
-        double l = 0.0, h = 0.0;
+        std::vector<const Mode*> counted;
         for (const Mode* t : set) {
-          if (t != set.front() && static_cast<int>(t->members.size()) < options_.min_angle_views &&
-              t->free_held_free == 0) {
-            continue;
+          if (t == set.front() || static_cast<int>(t->members.size()) >= options_.min_angle_views ||
+              t->free_held_free > 0) {
+            counted.push_back(t);
           }
-          const double rel = AngleDiff(t->heading, ref);
-          l = std::min(l, rel);
-          h = std::max(h, rel);
         }
+        double l, h;
+        range_of(counted, &l, &h);
         return h - l >= options_.min_angle_diff_rad;
       };
       // Seen together with an angle taken before it, a static angle is left
@@ -1148,15 +1154,6 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       // two, the one with which the door lines up with its wall the better
       // stays (MapperOptions::swap_by_closed_score).
       if (options_.swap_by_closed_score || options_.drop_by_closed_score) {
-        // The range of a set of angles, relative to ref.
-        auto range_of = [&](const std::vector<const Mode*>& set, double* l, double* h) {
-          *l = *h = 0.0;
-          for (const Mode* t : set) {
-            const double rel = AngleDiff(t->heading, ref);
-            *l = std::min(*l, rel);
-            *h = std::max(*h, rel);
-          }
-        };
         // The leaf's length for the score: the first angle's upper quartile.
         std::vector<double> far;
         for (const AtHinge* a : modes.front().members) {
@@ -1201,7 +1198,6 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
         // never seen closed (MapperOptions::drop_by_closed_score): the door
         // closed opposite it, beyond the other angles, lines up with its
         // wall the better.
-        const double band = 0.5 * grid_.resolution();
         for (size_t k = 1; options_.drop_by_closed_score && k < taken_modes.size();) {
           const Mode* m = taken_modes[k];
           std::vector<const Mode*> alt = taken_modes;
@@ -1218,7 +1214,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
           }
           double score = 0.0;
           for (double d = -options_.mode_tolerance_rad; d <= options_.mode_tolerance_rad + 1e-9; d += 0.02) {
-            score = std::max(score, ClosedScore(centre, NormalizeAngle(ref + closed + d), length, band));
+            score = std::max(score, ClosedScore(centre, NormalizeAngle(ref + closed + d), length));
           }
           if (current < 0) current = closed_fit(taken_modes);
           if (score >= current + options_.closed_score_margin) {

@@ -230,10 +230,9 @@ struct MapperOptions {
   // without that, random-275's r5 (draw 1), seen open in 9 views and closed
   // in 40, with two views of its swing between, lost its open angle, and
   // the swing's views, one each, made the range (hinge 0.013 -> 0.027 m).
-  // (Without
-  // "opposite", any static angle whose removal let the closed fit reach a
-  // better heading went: random-11's r3 lost its open angle to a heading
-  // into its wall, 2.06 rad beyond the closed one.) false: kept.
+  // (Without "opposite", any static angle whose removal let the closed fit
+  // reach a better heading went: random-11's r3 lost its open angle to a
+  // heading into its wall, 2.06 rad beyond the closed one.) false: kept.
   bool drop_by_closed_score = true;
   // Seen-occupied cells that turned free are collected over this many scans,
   // and each group of them (Eq. 1) is lined once none has been added to it
@@ -495,7 +494,7 @@ class DoorMapper {
   bool ExtendAlong(const std::vector<Vec2>& returns, const Vec2& centroid, const Vec2& u, double* s_lo,
                    double* s_hi) const;
   LeafCandidate Observed(const Vec2& a, const Vec2& b, int scan, const Vec2& origin) const;
-  double ClosedScore(const Vec2& hinge, double heading, double length, double half_width = 0.0) const;
+  double ClosedScore(const Vec2& hinge, double heading, double length) const;
   // A door's closed heading, and its range relative to it, from the range
   // observed about the hinge, [ref + lo, ref + hi]: the extreme that lines
   // up with the wall better, or a heading beyond one (within the rotation
