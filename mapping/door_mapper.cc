@@ -625,17 +625,19 @@ bool DoorMapper::IsWallPiece(const Vec2& near_end, const Vec2& far_end) const {
 double DoorMapper::ClosedScore(const Vec2& hinge, double heading, double length) const {
   // A closed leaf lines up with its wall: the wall continues behind the hinge
   // and the frame stands just past the free end. Count the points there with
-  // an occupied cell within half a cell across the line. (Over a band a
-  // cell wide: a wall that straddles two rows of cells, as real walls do,
-  // may be occupied in either, and the line alone missed it; with the grid
-  // half a cell off the simulated walls, 81 of 160 doors came out with the
-  // wrong closed heading, and 13 of 40 worlds with a length > 5 cm off;
-  // with the band 2 and 1.)
+  // an occupied cell within closed_band_m across the line, looked for at
+  // most every half cell (MapperOptions::closed_band_m says why the band is
+  // as wide).
   const Vec2 u(std::cos(heading), std::sin(heading));
-  const Vec2 n = 0.5 * grid_.resolution() * Vec2(-u.y(), u.x());
+  const int steps = std::max(1, static_cast<int>(std::ceil(options_.closed_band_m / (0.5 * grid_.resolution()) - 1e-9)));
+  const Vec2 n = options_.closed_band_m / steps * Vec2(-u.y(), u.x());
   auto occupied = [&](const Vec2& p) {
-    return grid_.StateAt(p) == CellState::kOccupied || grid_.StateAt(p + n) == CellState::kOccupied ||
-           grid_.StateAt(p - n) == CellState::kOccupied;
+    for (int k = 0; k <= steps; ++k) {
+      if (grid_.StateAt(p + k * n) == CellState::kOccupied || grid_.StateAt(p - k * n) == CellState::kOccupied) {
+        return true;
+      }
+    }
+    return false;
   };
   int score = 0;
   for (double s = 0.1; s <= 0.4; s += grid_.resolution()) {

@@ -375,6 +375,19 @@ struct MapperOptions {
   // hinge and past the free end with an occupied cell within half a cell
   // across the line, DoorMapper::ClosedScore).
   double closed_score_margin = 2.0;
+  // DoorMapper::ClosedScore's band: a point lines up with the wall when an
+  // occupied cell lies within this of it across the line. The line is the
+  // leaf's middle, where its hinge axis is, and a wall seen from one side is
+  // occupied only at that face, which may lie half the wall's thickness
+  // away: random-34's r2 hangs 8 cm behind the corridor's face of its wall
+  // (the room face is never seen), and with registered poses that wall is a
+  // cell thick; at half a cell the band missed it and the closed heading
+  // came out 0.22 rad off (22 doors of 640 maps, seeds 1-120 and 401-440 at
+  // 0, 10, 30, 45 deg with pose noise). Half a cell before that: a wall
+  // straddling two rows of cells is occupied in either (with the grid half a
+  // cell off the simulated walls, 81 of 160 doors had the wrong closed
+  // heading with the line alone, 2 with a band).
+  double closed_band_m = 0.05;
   // Beyond the paper, in the second pass (MapAll): every pose is refined by
   // matching its scan to where the first pass's returns piled up, as a mapper
   // does whose poses carry registration error. The reference is the first
@@ -391,14 +404,19 @@ struct MapperOptions {
   // corridor's walls leave the position along the corridor free, and the
   // search moved it by noise peaks of the reference (2 cm of noise became
   // 2.8 cm along the corridor in random-36, thickening the walls across it).
+  // 270 beams (every second) at a gain of 0.02 and a prior of 0.02 each:
+  // with 60 beams at 0.1 and 0.05, the gain asked for kept most noisy poses
+  // where they were, and buildings turned 30 deg came out with walls a cell
+  // thicker (registered error 1.3 / 0.9 cm and 0.0040 rad; now 0.7 / 0.5 cm
+  // and 0.0022 rad). The total gain asked for (5.4) still keeps exact poses.
   // 0 windows turn registration off.
   double match_window_m = 0.04;
   double match_step_m = 0.02;
   double match_window_rad = 0.0175;
   double match_step_rad = 0.0044;
-  int match_beams = 60;
-  double match_min_gain = 0.1;
-  double match_prior_weight = 0.05;
+  int match_beams = 270;
+  double match_min_gain = 0.02;
+  double match_prior_weight = 0.02;
   double match_resolution_m = 0.02;
   double match_blur_m = 0.02;
   int match_refinements = 2;

@@ -55,6 +55,19 @@ MapperOptions WithPoseNoise() {
   return o;
 }
 
+// With pose noise and the registration this mapper had before (60 beams, a
+// gain of 0.1 and a prior of 0.05 per beam), which left most noisy poses
+// where they were: its maps carry most of the noise. The rules for what
+// registration error does to a map were found with it, and the tests show
+// them with it; the registration now leaves less error to show them on.
+MapperOptions WithPoseNoiseCoarselyRegistered() {
+  MapperOptions o = WithPoseNoise();
+  o.match_beams = 60;
+  o.match_min_gain = 0.1;
+  o.match_prior_weight = 0.05;
+  return o;
+}
+
 // Simulates the scenario's log and maps it, evaluated against its truth.
 MappedWorld MapScenario(Scenario scenario, const MapperOptions& o) {
   MappedWorld w{std::move(scenario), {}, {}, {}, {}};
@@ -542,10 +555,10 @@ TEST(DoorMapperTest, APersonsTrackInTheFreedSetIsNoLeaf) {
   // freed_min_held_scans; without that, random-39 with pose noise had a
   // false door where a person's track met the corridor wall (the wall's
   // edges through that point gave the other angle).
-  const MappedWorld w = MapRandomWorld(39, WithPoseNoise());
+  const MappedWorld w = MapRandomWorld(39, WithPoseNoiseCoarselyRegistered());
   EXPECT_EQ(w.eval.missed, 0);
   EXPECT_EQ(w.eval.false_doors, 0);
-  MapperOptions brief = WithPoseNoise();
+  MapperOptions brief = WithPoseNoiseCoarselyRegistered();
   brief.freed_min_held_scans = 0;
   EXPECT_EQ(MapRandomWorld(39, brief).eval.false_doors, 1);
 }
@@ -619,7 +632,7 @@ TEST(DoorMapperTest, CellsBeamsMostlyCrossedAreFreeWhateverTheirLastHits) {
   // the wall occupied that over 100 beams had crossed. Under a fifth of
   // their beams ended in them: they are freed, and no truly occupied cell
   // with them.
-  MapperOptions noisy = WithPoseNoise();
+  MapperOptions noisy = WithPoseNoiseCoarselyRegistered();
   noisy.seed = 3;
   MapperOptions last_word = noisy;
   last_word.min_hit_fraction = 0.0;
@@ -647,7 +660,7 @@ TEST(DoorMapperTest, TheFinishedGridWeighsAHitAsAMissSoTurnedWallsStayThin) {
   // a cell is occupied once 41 % of its beams end in it; in the finished
   // grid's own layer, once its returns outnumber the beams crossing it.
   // The doors are the detector's either way.
-  const MapperOptions layered = WithPoseNoise();
+  const MapperOptions layered = WithPoseNoiseCoarselyRegistered();
   MapperOptions one_layer = layered;
   one_layer.grid_hit_log_odds = 0.0;
   const MappedWorld thin = MapRandomWorld(402, layered, 30);
@@ -672,13 +685,69 @@ TEST(DoorMapperTest, TheRegistrationsPositionPriorKeepsWallsAcrossTheCorridorThi
   MapperOptions noisy = WithPoseNoise();
   MapperOptions flat = noisy;
   flat.match_prior_weight = 0.0;
-  // office-mapping: 0.18 % of the occupied cells spurious with it, 0.63 %
-  // without.
-  const MappedWorld with = MapWorld("maps/office-mapping.scenario.json", noisy);
-  const MappedWorld without = MapWorld("maps/office-mapping.scenario.json", flat);
+  // random-36: 0.75 % of the occupied cells spurious with it, 2.6 % without
+  // (the position's error along the corridor 1.6 and 3.3 cm rms).
+  const MappedWorld with = MapRandomWorld(36, noisy);
+  const MappedWorld without = MapRandomWorld(36, flat);
   EXPECT_LT(with.eval.spurious_occupied_fraction, 0.5 * without.eval.spurious_occupied_fraction);
   EXPECT_EQ(with.eval.missed, 0);
   EXPECT_EQ(with.eval.false_doors, 0);
+}
+
+TEST(DoorMapperTest, RegistrationMovesEveryNoisyPoseItClearlyImproves) {
+  // random-403 turned 30 deg, with pose noise: matched on 60 beams, a pose
+  // moved only when it gained 0.1 per beam, and most noisy poses stayed
+  // where they were: the walls, lying across the cells as a staircase, came
+  // out a cell thicker (1.1 % of the occupied cells spurious). On 270 beams
+  // at 0.02 per beam (the same total gain asked for) the registration moves
+  // them.
+  const MapperOptions now = WithPoseNoise();
+  MapperOptions before = now;
+  before.match_beams = 60;
+  before.match_min_gain = 0.1;
+  before.match_prior_weight = 0.05;
+  const MappedWorld fine = MapRandomWorld(403, now, 30);
+  const MappedWorld coarse = MapRandomWorld(403, before, 30);
+  EXPECT_GT(coarse.eval.spurious_occupied_fraction, 0.01);
+  EXPECT_LT(fine.eval.spurious_occupied_fraction, 0.3 * coarse.eval.spurious_occupied_fraction);
+  ExpectEveryTarget(fine.eval);
+}
+
+TEST(DoorMapperTest, ExactPosesStayWhereTheyAreThroughRegistration) {
+  // The gain a registered pose must show keeps exact poses: registration on
+  // or off, a noise-free log gives the same grid and doors.
+  MapperOptions unregistered;
+  unregistered.match_window_m = unregistered.match_window_rad = 0.0;
+  const MappedWorld with = MapRandomWorld(401, MapperOptions{}, 30);
+  const MappedWorld without = MapRandomWorld(401, unregistered, 30);
+  ASSERT_EQ(with.map.grid.width() * with.map.grid.height(), without.map.grid.width() * without.map.grid.height());
+  int differ = 0;
+  for (int i = 0; i < with.map.grid.width() * with.map.grid.height(); ++i) {
+    differ += with.map.grid.log_odds(i) != without.map.grid.log_odds(i);
+  }
+  EXPECT_EQ(differ, 0);
+  ASSERT_EQ(with.map.doors.size(), without.map.doors.size());
+  for (size_t k = 0; k < with.map.doors.size(); ++k) EXPECT_EQ(with.map.doors[k].hinge, without.map.doors[k].hinge);
+}
+
+TEST(DoorMapperTest, AClosedLeafLinesUpWithTheOneFaceOfItsWallThatIsSeen) {
+  // random-34's r2 is seen open (0.40-1.37 rad), never closed, and hangs in
+  // the middle of its wall, 8 cm behind the corridor's face; the room face
+  // is never seen, and with registered poses the wall is occupied a cell
+  // thick, at that face alone. Within half a cell of the closed leaf's line
+  // nothing is occupied, headings 0.2 rad into the swing lined up as well,
+  // and the closed heading came out 0.22 rad off. Within a cell, the face
+  // lines it up.
+  const MapperOptions wide = WithPoseNoise();
+  MapperOptions narrow = wide;
+  narrow.closed_band_m = 0.025;
+  const DoorRow faced = RowOf(MapRandomWorld(34, wide).eval, "r2");
+  const DoorRow missed = RowOf(MapRandomWorld(34, narrow).eval, "r2");
+  ASSERT_FALSE(faced.found.empty());
+  ASSERT_FALSE(missed.found.empty());
+  EXPECT_LT(faced.closed_heading_error_rad, 0.05);
+  EXPECT_GT(missed.closed_heading_error_rad, 0.15);
+  EXPECT_LT(faced.hinge_error_m, 0.02);
 }
 
 TEST(DoorMapperTest, TheOpenExtremeIsCutOutWiderAndNoWallCellWithIt) {
@@ -687,7 +756,7 @@ TEST(DoorMapperTest, TheOpenExtremeIsCutOutWiderAndNoWallCellWithIt) {
   // that extreme clear what is left of it, and clear no cell the true map
   // holds occupied (the closed extreme, in the wall's line, keeps the
   // narrow ones).
-  MapperOptions noisy = WithPoseNoise();
+  MapperOptions noisy = WithPoseNoiseCoarselyRegistered();
   MapperOptions narrow = noisy;
   narrow.open_cut_margin_rad = narrow.cut_margin_rad;
   narrow.open_cut_distance_m = narrow.cut_distance_m;
