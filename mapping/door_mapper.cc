@@ -629,7 +629,8 @@ double DoorMapper::ClosedScore(const Vec2& hinge, double heading, double length)
   // most every half cell (MapperOptions::closed_band_m says why the band is
   // as wide).
   const Vec2 u(std::cos(heading), std::sin(heading));
-  const int steps = std::max(1, static_cast<int>(std::ceil(options_.closed_band_m / (0.5 * grid_.resolution()) - 1e-9)));
+  const double half_cell = 0.5 * grid_.resolution();
+  const int steps = std::max(1, static_cast<int>(std::ceil(options_.closed_band_m / half_cell - 1e-9)));
   const Vec2 n = options_.closed_band_m / steps * Vec2(-u.y(), u.x());
   auto occupied = [&](const Vec2& p) {
     for (int k = 0; k <= steps; ++k) {

@@ -372,7 +372,7 @@ struct MapperOptions {
   bool two_pass = true;
   // A heading beyond the observed range becomes the closed one when it lines
   // up with the wall this much better than either extreme (points behind the
-  // hinge and past the free end with an occupied cell within half a cell
+  // hinge and past the free end with an occupied cell within closed_band_m
   // across the line, DoorMapper::ClosedScore).
   double closed_score_margin = 2.0;
   // DoorMapper::ClosedScore's band: a point lines up with the wall when an
@@ -382,11 +382,11 @@ struct MapperOptions {
   // away: random-34's r2 hangs 8 cm behind the corridor's face of its wall
   // (the room face is never seen), and with registered poses that wall is a
   // cell thick; at half a cell the band missed it and the closed heading
-  // came out 0.22 rad off (22 doors of 640 maps, seeds 1-120 and 401-440 at
-  // 0, 10, 30, 45 deg with pose noise). Half a cell before that: a wall
-  // straddling two rows of cells is occupied in either (with the grid half a
-  // cell off the simulated walls, 81 of 160 doors had the wrong closed
-  // heading with the line alone, 2 with a band).
+  // came out 0.22 rad off (22 doors of 640 maps: seeds 1-120, 1-40 turned
+  // 30 deg and 401-440 turned 0, 10, 30, 45 deg, none and draw 1). Half a
+  // cell before that: a wall straddling two rows of cells is occupied in
+  // either (with the grid half a cell off the simulated walls, 81 of 160
+  // doors had the wrong closed heading with the line alone, 2 with a band).
   double closed_band_m = 0.05;
   // Beyond the paper, in the second pass (MapAll): every pose is refined by
   // matching its scan to where the first pass's returns piled up, as a mapper
