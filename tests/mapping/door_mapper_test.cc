@@ -701,13 +701,8 @@ TEST(DoorMapperTest, RegistrationMovesEveryNoisyPoseItClearlyImproves) {
   // out a cell thicker (1.1 % of the occupied cells spurious). On 270 beams
   // at 0.02 per beam (the same total gain asked for) the registration moves
   // them.
-  const MapperOptions now = WithPoseNoise();
-  MapperOptions before = now;
-  before.match_beams = 60;
-  before.match_min_gain = 0.1;
-  before.match_prior_weight = 0.05;
-  const MappedWorld fine = MapRandomWorld(403, now, 30);
-  const MappedWorld coarse = MapRandomWorld(403, before, 30);
+  const MappedWorld fine = MapRandomWorld(403, WithPoseNoise(), 30);
+  const MappedWorld coarse = MapRandomWorld(403, WithPoseNoiseCoarselyRegistered(), 30);
   EXPECT_GT(coarse.eval.spurious_occupied_fraction, 0.01);
   EXPECT_LT(fine.eval.spurious_occupied_fraction, 0.3 * coarse.eval.spurious_occupied_fraction);
   ExpectEveryTarget(fine.eval);
