@@ -447,7 +447,9 @@ LeafCandidate DoorMapper::Observed(const Vec2& a, const Vec2& b, int scan, const
   Vec2 n(-d.y(), d.x());
   if (n.dot(0.5 * (a + b) - origin) < 0) n = -n;
   const Vec2 shift = 0.5 * options_.leaf_thickness_m * n;
-  return {a + shift, b + shift, scan};
+  LeafCandidate c{a + shift, b + shift, scan};
+  c.origin = origin;
+  return c;
 }
 
 void DoorMapper::FindLines(const std::vector<Vec2>& points, int scan, const Vec2& origin,
@@ -745,6 +747,7 @@ struct Mode {
   int free_ended = 0;  // leaf views that end in free space
   int seen_to_end = 0;  // of them, seen free there in their own scan
   bool ever_free = false;  // cells along it were once seen free (DoorMapper::EverFreeCellsAlong)
+  int ever_free_cells = 0;  // how many of those counted
   // The leaf seen swinging there (MapperOptions::swing_min_views): its views
   // are mid-swing, each at its own heading, and give no length.
   bool swing = false;
@@ -1066,10 +1069,17 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
           if (!a->freed) m.scans.push_back(a->scan);
         }
         m.heading = std::atan2(sn, cs);
-        m.ever_free = options_.rank_ever_free_first &&
-                      EverFreeCellsAlong(centre, m.heading) >= options_.min_ever_free_cells;
+        m.ever_free_cells = options_.rank_ever_free_first ? EverFreeCellsAlong(centre, m.heading) : 0;
         std::sort(m.scans.begin(), m.scans.end());
         m.scans.erase(std::unique(m.scans.begin(), m.scans.end()), m.scans.end());
+      }
+      // Once seen free: min_ever_free_cells, and ever_free_fraction of the
+      // most of any angle here (MapperOptions::ever_free_fraction).
+      int most_ever_free = 0;
+      for (const Mode& m : modes) most_ever_free = std::max(most_ever_free, m.ever_free_cells);
+      for (Mode& m : modes) {
+        m.ever_free = options_.rank_ever_free_first && m.ever_free_cells >= options_.min_ever_free_cells &&
+                      m.ever_free_cells >= options_.ever_free_fraction * most_ever_free;
       }
       // The modes dropped next for too few observations may still be the leaf
       // (a door that stood at one angle until it swung, seen as a leaf line
@@ -1260,47 +1270,72 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       // The hinge: the point nearest to every taken observation's line, in
       // least squares, each angle weighing as its line count to the power
       // angle_weight_exponent.
-      Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
-      Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
-      // (A mode's static lines may be polygon edges that bridge the leaf and
-      // the wall face beside it; when their direction disagrees with the
-      // mode's dynamic lines, only the dynamic ones are the leaf: random-120's
-      // r5, 0.13 rad apart, moved the hinge 6 cm.)
+      // (A wall edge through the hinge runs along a face of the wall. Seen
+      // from the side the leaf opens to, the face is the closed leaf's: its
+      // line, half a board behind the face, is the hinge's. Seen from the
+      // other side, it is the wall's far face, a wall's thickness less half a
+      // board from the hinge: random-414's r3, a recessed door seen open in
+      // the room and the corridor's face through its hinge, had its hinge 8
+      // cm off. Such edges place the hinge only when the rest cannot, see
+      // MapperOptions::fit_far_faces.)
       auto direction = [&](const AtHinge* a) {
         const LeafCandidate& o = line_of(*a);
         const bool a_far = (o.a - centre).norm() > (o.b - centre).norm();
         const Vec2 d = a_far ? Vec2(o.a - o.b) : Vec2(o.b - o.a);
         return d.normalized();
       };
-      for (const Mode* m : taken_modes) {
-        bool dynamic_only = false;
-        if (m->dynamic >= options_.min_dynamic_for_fit && m->dynamic < static_cast<int>(m->members.size())) {
-          Vec2 dyn = Vec2::Zero(), stat = Vec2::Zero();
-          for (const AtHinge* a : m->members) (a->dynamic ? dyn : stat) += direction(a);
-          dynamic_only = std::abs(AngleDiff(std::atan2(dyn.y(), dyn.x()), std::atan2(stat.y(), stat.x()))) >
-                         options_.max_static_dynamic_angle_rad;
+      const Vec2 u_ref(std::cos(ref), std::sin(ref));
+      auto far_face = [&](const AtHinge* a) {
+        if (a->far_m >= 0) return false;
+        const Vec2 u(std::cos(a->heading), std::sin(a->heading));
+        const double leaf_side = Cross(u, u_ref);
+        if (std::abs(leaf_side) < std::sin(0.5 * options_.min_angle_diff_rad)) return false;
+        return leaf_side * Cross(u, line_of(*a).origin - centre) < 0;
+      };
+      auto fit_hinge = [&](bool with_far_faces, Vec2* fit) {
+        Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
+        Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
+        for (const Mode* m : taken_modes) {
+          // (A mode's static lines may be polygon edges that bridge the leaf
+          // and the wall face beside it; when their direction disagrees with
+          // the mode's dynamic lines, only the dynamic ones are the leaf:
+          // random-120's r5, 0.13 rad apart, moved the hinge 6 cm.)
+          bool dynamic_only = false;
+          if (m->dynamic >= options_.min_dynamic_for_fit && m->dynamic < static_cast<int>(m->members.size())) {
+            Vec2 dyn = Vec2::Zero(), stat = Vec2::Zero();
+            for (const AtHinge* a : m->members) (a->dynamic ? dyn : stat) += direction(a);
+            dynamic_only = std::abs(AngleDiff(std::atan2(dyn.y(), dyn.x()), std::atan2(stat.y(), stat.x()))) >
+                           options_.max_static_dynamic_angle_rad;
+          }
+          // (A swing's views nearer the first angle than min_angle_diff_rad
+          // hardly place the hinge along the first angle's lines, and one
+          // view a few centimetres off moves it far: random-87's r4, draw 1,
+          // 9.5 cm.)
+          auto used = [&](const AtHinge* a) {
+            if (dynamic_only && !a->dynamic) return false;
+            if (!with_far_faces && far_face(a)) return false;
+            return !m->swing || std::abs(AngleDiff(a->heading, ref)) >= options_.min_angle_diff_rad;
+          };
+          const double n_used = static_cast<double>(std::count_if(m->members.begin(), m->members.end(), used));
+          const double w = std::pow(n_used, options_.angle_weight_exponent - 1.0);
+          for (const AtHinge* a : m->members) {
+            if (!used(a)) continue;
+            const LeafCandidate& o = line_of(*a);
+            const Vec2 u = (o.b - o.a).normalized();
+            const Eigen::Vector2d nrm(-u.y(), u.x());
+            A += w * nrm * nrm.transpose();
+            rhs += w * nrm * nrm.dot(o.a);
+          }
         }
-        // (A swing's views nearer the first angle than min_angle_diff_rad
-        // hardly place the hinge along the first angle's lines, and one view
-        // a few centimetres off moves it far: random-87's r4, draw 1, 9.5 cm.)
-        auto used = [&](const AtHinge* a) {
-          if (dynamic_only && !a->dynamic) return false;
-          return !m->swing || std::abs(AngleDiff(a->heading, ref)) >= options_.min_angle_diff_rad;
-        };
-        const double n_used = static_cast<double>(std::count_if(m->members.begin(), m->members.end(), used));
-        const double w = std::pow(n_used, options_.angle_weight_exponent - 1.0);
-        for (const AtHinge* a : m->members) {
-          if (!used(a)) continue;
-          const LeafCandidate& o = line_of(*a);
-          const Vec2 u = (o.b - o.a).normalized();
-          const Eigen::Vector2d nrm(-u.y(), u.x());
-          A += w * nrm * nrm.transpose();
-          rhs += w * nrm * nrm.dot(o.a);
-        }
-      }
+        if (std::abs(A.determinant()) <= 1e-9) return false;
+        *fit = A.inverse() * rhs;
+        return true;
+      };
       hinge = centre;
-      if (std::abs(A.determinant()) > 1e-9) {
-        const Vec2 fit = A.inverse() * rhs;
+      Vec2 fit;
+      const bool near_faces_fit =
+          !options_.fit_far_faces && fit_hinge(false, &fit) && (fit - h0).norm() < options_.hinge_match_m;
+      if (near_faces_fit || fit_hinge(true, &fit)) {
         if ((fit - h0).norm() < options_.hinge_match_m) {
           hinge = fit;
         } else if (options_.drop_far_fits) {

@@ -176,6 +176,15 @@ struct MapperOptions {
   // random-20.) false: leaf views only.
   bool rank_ever_free_first = true;
   int min_ever_free_cells = 2;
+  // And at least this fraction of the most such cells of any angle at the
+  // hinge: with pose noise a few cells of a wall go low now and then.
+  // random-435's r5 (turned 30 deg, draw 1) stood open, then closed in its
+  // wall's line, its doorway seen free in 4-5 of the 9 cells counted and
+  // the wall behind its hinge in 2; both counted as once free, the wall
+  // came first on leaf views (4 against 2) and was taken for the closed
+  // leaf (3.13 rad off, 2.6 % spurious cells: the leaf left in). 0: every
+  // angle with min_ever_free_cells.
+  double ever_free_fraction = 0.5;
   // A door's range must reach min_angle_diff_rad over angles seen in at
   // least min_angle_views views (the first angle, and a freed line that was
   // free, held the leaf and was free again, always count): random-301's
@@ -309,6 +318,14 @@ struct MapperOptions {
   // the hinge 5 cm when it weighed as much as the 128 and 216 views of the
   // door's two angles.
   double angle_weight_exponent = 0.5;
+  // Wall edges through the hinge seen from the side of the wall the leaf
+  // does not open to run along the wall's far face, a wall's thickness less
+  // half a board from the hinge, and place it only when the fit without
+  // them fails (singular, or farther than hinge_match_m from the
+  // hypothesis). random-414's r3, recessed in its wall and seen open in the
+  // room only, with the corridor's face through its hinge in 35 scans: 8 cm
+  // off with them. true: every edge places it.
+  bool fit_far_faces = false;
   // A door's length is read from the angles seen at least this often (a
   // piece of wall seen a few times past the hinge must not lengthen it).
   int min_length_observations = 5;
@@ -431,6 +448,7 @@ struct MapperOptions {
 struct LeafCandidate {
   Vec2 a, b;
   int scan = 0;
+  Vec2 origin = Vec2::Zero();  // where the sensor stood (the side of the line it was seen from)
   bool freed = false;  // lined from the freed set
   // Lined from the freed set, and every cell of it but those within two
   // cells of its ends was free before the leaf stood there (its hits were

@@ -423,6 +423,37 @@ TEST(DoorMapperTest, OfTheWallsOnEitherSideOfTheHingeTheLeafsIsTheOneOnceSeenFre
   EXPECT_GT(wrong.eval.spurious_occupied_fraction, 0.01);
 }
 
+TEST(DoorMapperTest, AWallOnceSeenFreeInAFewCellsIsNoDoorwayBesideOneSeenFreeInMore) {
+  // random-435 turned 30 deg, draw 1: r5 stood open, then closed in its
+  // wall's line. Its doorway was seen free in 4-5 of the cells counted, the
+  // wall behind its hinge in 2 (pose noise); both counted as once free, and
+  // the wall, seen in more leaf views, was taken for the closed leaf.
+  const MappedWorld w = MapRandomWorld(435, WithPoseNoise(), 30);
+  EXPECT_LT(RowOf(w.eval, "r5").closed_heading_error_rad, 0.1);
+  ExpectEveryTarget(w.eval);
+  MapperOptions any_count = WithPoseNoise();
+  any_count.ever_free_fraction = 0.0;
+  const MappedWorld wrong = MapRandomWorld(435, any_count, 30);
+  EXPECT_GT(RowOf(wrong.eval, "r5").closed_heading_error_rad, 3.0);
+  EXPECT_GT(wrong.eval.spurious_occupied_fraction, 0.02);  // the leaf left in
+}
+
+TEST(DoorMapperTest, TheWallsFarFaceThroughTheHingeDoesNotPlaceIt) {
+  // random-414's r3 is recessed in its wall, its hinge near the room's
+  // face, and seen open in the room only (0.78 rad, and one view of its
+  // swing at 0.97). The corridor's face, 6 cm from the hinge, runs through
+  // it as wall edges in 35 scans, seen from the corridor.
+  const MappedWorld w = MapRandomWorld(414);
+  ExpectFoundWithinFiveCentimetres(w.eval, "r3");
+  EXPECT_LT(RowOf(w.eval, "r3").hinge_error_m, 0.03);
+  ExpectEveryTarget(w.eval);
+  MapperOptions every_face;
+  every_face.fit_far_faces = true;
+  const DoorRow pulled = RowOf(MapRandomWorld(414, every_face).eval, "r3");
+  ASSERT_FALSE(pulled.found.empty());
+  EXPECT_GT(pulled.hinge_error_m, 0.06);
+}
+
 TEST(DoorMapperTest, ADoorsTwoAnglesAreEachSeenInMoreThanOneView) {
   // random-301: views of r2's leaf that do not reach its hinge cross, at
   // its free end, one dynamic line 0.62 rad away; that one line made a
