@@ -144,6 +144,25 @@ void DoorMapper::UpdateCell(int i, float delta, std::vector<int>* went_low) {
   }
 }
 
+Vec2 DoorMapper::MarkDirection(const LaserScan& scan, const Pose2& map_T_laser, int b, const Vec2& origin,
+                               const Vec2& e) const {
+  const Vec2 along = (e - origin).normalized();
+  const int k = options_.mark_normal_beams;
+  if (k <= 0 || b < k || b + k >= scan.size()) return along;
+  for (const int n : {b - k, b + k}) {
+    if (!scan.IsValid(n) || scan.IsMaxRange(n)) return along;
+  }
+  const Vec2 p = scan.Endpoint(b - k, map_T_laser), q = scan.Endpoint(b + k, map_T_laser);
+  const Vec2 t = q - p;
+  const double len = t.norm();
+  // The three on one surface: near each other, the middle one on the chord.
+  if (len < 1e-6 || len > options_.mark_normal_span_m || std::abs(Cross(t / len, e - p)) > options_.mark_normal_off_m) {
+    return along;
+  }
+  const Vec2 normal(-t.y() / len, t.x() / len);
+  return normal.dot(along) < 0 ? Vec2(-normal) : normal;
+}
+
 void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
   Pose2 map_T_laser = map_T_laser_in;
   const bool add_noise = options_.pose_noise_xy_m > 0 || options_.pose_noise_theta_rad > 0;
@@ -194,8 +213,10 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
     const Vec2 e = scan.Endpoint(b, map_T_laser);
     returns.push_back(e);
     // A return marks the cell just beyond the surface it came from: an
-    // endpoint on a wall face belongs to the wall.
-    const Vec2 along = (e - origin).normalized();
+    // endpoint on a wall face belongs to the wall. Beyond it along the
+    // surface's normal where the neighbouring returns show the surface
+    // (MapperOptions::mark_normal_beams), else along the beam.
+    const Vec2 along = MarkDirection(scan, map_T_laser, b, origin, e);
     const CellIndex c = grid_.WorldToCell(e + options_.mark_depth_m * along);
     // The free space the beam crossed is cleared either way.
     Traverse(grid_, origin, e, false, [&](int i) {

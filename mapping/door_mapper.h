@@ -43,6 +43,18 @@ struct MapperOptions {
   // Registration error scatters end points in front of a surface as often as
   // behind it; the cell behind the face is the surface's own.
   double mark_depth_m = 0.025;
+  // Beyond the paper: that far along the surface's normal, where the returns
+  // mark_normal_beams beams either side lie within mark_normal_span_m of
+  // each other and the return within mark_normal_off_m of their chord (one
+  // surface), else along the beam. Along the beam, a return seen at a
+  // grazing angle goes hardly deeper than its end point: on a wall off the
+  // grid's axes, with registration error, such returns marked the free
+  // cells at the staircase's corners. On 40 worlds turned 45 deg, with
+  // pose noise (draws 1-3), the spurious median went from 0.45-0.60 % to
+  // 0.39-0.52 %. 0: along the beam.
+  int mark_normal_beams = 3;
+  double mark_normal_span_m = 0.3;
+  double mark_normal_off_m = 0.02;
   // Returns from farther than this clear up to it and mark nothing: a small
   // heading error moves far end points by about a cell or more (0.5 deg is
   // 4 cm at 5 m, 9 cm at 10 m), which thickens walls seen at grazing angles.
@@ -530,6 +542,9 @@ class DoorMapper {
   bool ExtendAlong(const std::vector<Vec2>& returns, const Vec2& centroid, const Vec2& u, double* s_lo,
                    double* s_hi) const;
   LeafCandidate Observed(const Vec2& a, const Vec2& b, int scan, const Vec2& origin) const;
+  // The unit direction beam b's return e marks along (MapperOptions::
+  // mark_normal_beams): into the surface, along its normal or the beam.
+  Vec2 MarkDirection(const LaserScan& scan, const Pose2& map_T_laser, int b, const Vec2& origin, const Vec2& e) const;
   double ClosedScore(const Vec2& hinge, double heading, double length) const;
   // A door's closed heading, and its range relative to it, from the range
   // observed about the hinge, [ref + lo, ref + hi]: the extreme that lines

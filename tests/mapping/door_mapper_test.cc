@@ -68,6 +68,15 @@ MapperOptions WithPoseNoiseCoarselyRegistered() {
   return o;
 }
 
+// And with returns marked along the beam (MapperOptions::mark_normal_beams
+// 0), as when the finished grid's rules and the wider cut were found: marks
+// along the surface's normal leave fewer cells for them to mend.
+MapperOptions WithPoseNoiseCoarselyRegisteredMarkedAlongBeams() {
+  MapperOptions o = WithPoseNoiseCoarselyRegistered();
+  o.mark_normal_beams = 0;
+  return o;
+}
+
 // Simulates the scenario's log and maps it, evaluated against its truth.
 MappedWorld MapScenario(Scenario scenario, const MapperOptions& o) {
   MappedWorld w{std::move(scenario), {}, {}, {}, {}};
@@ -663,7 +672,7 @@ TEST(DoorMapperTest, CellsBeamsMostlyCrossedAreFreeWhateverTheirLastHits) {
   // the wall occupied that over 100 beams had crossed. Under a fifth of
   // their beams ended in them: they are freed, and no truly occupied cell
   // with them.
-  MapperOptions noisy = WithPoseNoiseCoarselyRegistered();
+  MapperOptions noisy = WithPoseNoiseCoarselyRegisteredMarkedAlongBeams();
   noisy.seed = 3;
   MapperOptions last_word = noisy;
   last_word.min_hit_fraction = 0.0;
@@ -691,7 +700,7 @@ TEST(DoorMapperTest, TheFinishedGridWeighsAHitAsAMissSoTurnedWallsStayThin) {
   // a cell is occupied once 41 % of its beams end in it; in the finished
   // grid's own layer, once its returns outnumber the beams crossing it.
   // The doors are the detector's either way.
-  const MapperOptions layered = WithPoseNoiseCoarselyRegistered();
+  const MapperOptions layered = WithPoseNoiseCoarselyRegisteredMarkedAlongBeams();
   MapperOptions one_layer = layered;
   one_layer.grid_hit_log_odds = 0.0;
   const MappedWorld thin = MapRandomWorld(402, layered, 30);
@@ -705,6 +714,21 @@ TEST(DoorMapperTest, TheFinishedGridWeighsAHitAsAMissSoTurnedWallsStayThin) {
     EXPECT_EQ(thin.map.doors[k].length_m, thick.map.doors[k].length_m);
   }
   ExpectEveryTarget(thin.eval);
+}
+
+TEST(DoorMapperTest, AReturnMarksAlongItsSurfacesNormalSoTurnedWallsStayThin) {
+  // random-412 turned 45 deg, with pose noise: along the beam, a return
+  // seen at a grazing angle marks hardly deeper than its end point, and
+  // with registration error such returns mark the free cells at the
+  // corners of a wall's staircase.
+  const MappedWorld normal = MapRandomWorld(412, WithPoseNoise(), 45);
+  MapperOptions along_beam = WithPoseNoise();
+  along_beam.mark_normal_beams = 0;
+  const MappedWorld beam = MapRandomWorld(412, along_beam, 45);
+  EXPECT_GT(beam.eval.spurious_occupied_fraction, 0.012);
+  EXPECT_LE(normal.eval.spurious_occupied_fraction, 0.01);
+  EXPECT_LT(normal.eval.spurious_occupied_fraction, 0.7 * beam.eval.spurious_occupied_fraction);
+  ExpectEveryTarget(normal.eval);
 }
 
 TEST(DoorMapperTest, TheRegistrationsPositionPriorKeepsWallsAcrossTheCorridorThin) {
@@ -763,8 +787,10 @@ TEST(DoorMapperTest, AClosedLeafLinesUpWithTheOneFaceOfItsWallThatIsSeen) {
   // thick, at that face alone. Within half a cell of the closed leaf's line
   // nothing is occupied, headings 0.2 rad into the swing lined up as well,
   // and the closed heading came out 0.22 rad off. Within a cell, the face
-  // lines it up.
-  const MapperOptions wide = WithPoseNoise();
+  // lines it up. (Returns marked along the beam: marked along the surface's
+  // normal, the face is found within half a cell too.)
+  MapperOptions wide = WithPoseNoise();
+  wide.mark_normal_beams = 0;
   MapperOptions narrow = wide;
   narrow.closed_band_m = 0.025;
   const DoorRow faced = RowOf(MapRandomWorld(34, wide).eval, "r2");
@@ -782,7 +808,7 @@ TEST(DoorMapperTest, TheOpenExtremeIsCutOutWiderAndNoWallCellWithIt) {
   // that extreme clear what is left of it, and clear no cell the true map
   // holds occupied (the closed extreme, in the wall's line, keeps the
   // narrow ones).
-  MapperOptions noisy = WithPoseNoiseCoarselyRegistered();
+  MapperOptions noisy = WithPoseNoiseCoarselyRegisteredMarkedAlongBeams();
   MapperOptions narrow = noisy;
   narrow.open_cut_margin_rad = narrow.cut_margin_rad;
   narrow.open_cut_distance_m = narrow.cut_distance_m;
