@@ -82,6 +82,7 @@ DoorMapper::DoorMapper(const Vec2& min_corner, const Vec2& max_corner, const Map
   sum_x_.assign(n, 0.0f);
   sum_y_.assign(n, 0.0f);
   hits_.assign(n, 0);
+  grid_hits_.assign(n, 0);
   crossings_.assign(n, 0);
   crossed_scan_.assign(n, -1);
   if (options_.grid_hit_log_odds > 0) grid_log_odds_.assign(n, 0.0f);
@@ -100,12 +101,12 @@ DoorMapper::DoorMapper(const Vec2& min_corner, const Vec2& max_corner, const Map
   }
 }
 
-void DoorMapper::UpdateCell(int i, float delta, std::vector<int>* went_low) {
+void DoorMapper::UpdateCell(int i, float delta, std::vector<int>* went_low, bool finished_layer) {
   const float before = grid_.log_odds(i);
   const float clamp = static_cast<float>(options_.clamp_log_odds);
   const float after = std::clamp(before + delta, -clamp, clamp);
   grid_.set_log_odds(i, after);
-  if (!grid_log_odds_.empty()) {
+  if (finished_layer && !grid_log_odds_.empty()) {
     float& g = grid_log_odds_[i];
     g = std::clamp(g + (delta > 0 ? static_cast<float>(options_.grid_hit_log_odds) : delta), -clamp, clamp);
   }
@@ -144,9 +145,8 @@ void DoorMapper::UpdateCell(int i, float delta, std::vector<int>* went_low) {
   }
 }
 
-Vec2 DoorMapper::MarkDirection(const LaserScan& scan, const Pose2& map_T_laser, int b, const Vec2& origin,
+Vec2 DoorMapper::MarkDirection(const LaserScan& scan, const Pose2& map_T_laser, int b, const Vec2& along,
                                const Vec2& e) const {
-  const Vec2 along = (e - origin).normalized();
   const int k = options_.mark_normal_beams;
   if (k <= 0 || b < k || b + k >= scan.size()) return along;
   for (const int n : {b - k, b + k}) {
@@ -213,10 +213,10 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
     const Vec2 e = scan.Endpoint(b, map_T_laser);
     returns.push_back(e);
     // A return marks the cell just beyond the surface it came from: an
-    // endpoint on a wall face belongs to the wall. Beyond it along the
-    // surface's normal where the neighbouring returns show the surface
-    // (MapperOptions::mark_normal_beams), else along the beam.
-    const Vec2 along = MarkDirection(scan, map_T_laser, b, origin, e);
+    // endpoint on a wall face belongs to the wall. In the finished grid's
+    // layer, beyond it along the surface's normal where the neighbouring
+    // returns show the surface (MapperOptions::mark_normal_beams).
+    const Vec2 along = (e - origin).normalized();
     const CellIndex c = grid_.WorldToCell(e + options_.mark_depth_m * along);
     // The free space the beam crossed is cleared either way.
     Traverse(grid_, origin, e, false, [&](int i) {
@@ -225,6 +225,20 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
     });
     if (!grid_.InBounds(c)) continue;
     const int i = grid_.Index(c);
+    // The finished grid's cell, and whether it takes the return: its own
+    // cell's transient flag decides, as the detector's decides for the rest.
+    int j = i;
+    if (options_.mark_normal_beams > 0) {
+      const CellIndex m = grid_.WorldToCell(e + options_.mark_depth_m * MarkDirection(scan, map_T_laser, b, along, e));
+      if (grid_.InBounds(m)) j = grid_.Index(m);
+    }
+    if (!(flags_[j] & kTransient)) {
+      if (!grid_log_odds_.empty()) {
+        float& g = grid_log_odds_[j];
+        g = std::min(g + static_cast<float>(options_.grid_hit_log_odds), static_cast<float>(options_.clamp_log_odds));
+      }
+      if (grid_hits_[j] < 65535) ++grid_hits_[j];
+    }
     if (flags_[i] & kTransient) {
       // A measurement in a cell once seen free: a dynamic object (Fig. 2a).
       // It does not update the grid, only the cell's dynamic log-odds.
@@ -242,7 +256,7 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
       }
       continue;
     }
-    UpdateCell(i, hit, &went_low);
+    UpdateCell(i, hit, &went_low, /*finished_layer=*/false);
     if (!second_pass_ && !reference_hits_.empty()) {
       const int fx = static_cast<int>(std::floor((e.x() - grid_.origin().x) / options_.match_resolution_m));
       const int fy = static_cast<int>(std::floor((e.y() - grid_.origin().y) / options_.match_resolution_m));
@@ -434,6 +448,7 @@ void DoorMapper::StartSecondPass() {
   std::fill(sum_x_.begin(), sum_x_.end(), 0.0f);
   std::fill(sum_y_.begin(), sum_y_.end(), 0.0f);
   std::fill(hits_.begin(), hits_.end(), 0);
+  std::fill(grid_hits_.begin(), grid_hits_.end(), 0);
   std::fill(crossings_.begin(), crossings_.end(), 0);
   std::fill(crossed_scan_.begin(), crossed_scan_.end(), -1);  // (scans count from 0 again)
   std::fill(dyn_log_odds_.begin(), dyn_log_odds_.end(), 0.0f);
@@ -1543,9 +1558,9 @@ DoorMap DoorMapper::Finish() const {
         if ((flags_[i] & kCrossed) || dm.grid.State(i) != CellState::kOccupied) continue;
         int most = 0;
         for (int dy = -1; dy <= 1; ++dy) {
-          for (int dx = -1; dx <= 1; ++dx) most = std::max<int>(most, hits_[i + dy * grid_.width() + dx]);
+          for (int dx = -1; dx <= 1; ++dx) most = std::max<int>(most, grid_hits_[i + dy * grid_.width() + dx]);
         }
-        if (hits_[i] < options_.stray_hit_ratio * most) dm.grid.set_log_odds(i, 0.0f);
+        if (grid_hits_[i] < options_.stray_hit_ratio * most) dm.grid.set_log_odds(i, 0.0f);
       }
     }
   }
@@ -1554,8 +1569,8 @@ DoorMap DoorMapper::Finish() const {
   // its cap is a surface's).
   if (options_.min_hit_fraction > 0) {
     for (int i = 0; i < grid_.width() * grid_.height(); ++i) {
-      if (dm.grid.State(i) != CellState::kOccupied || hits_[i] == 65535) continue;
-      if (hits_[i] < options_.min_hit_fraction * (hits_[i] + static_cast<double>(crossings_[i]))) {
+      if (dm.grid.State(i) != CellState::kOccupied || grid_hits_[i] == 65535) continue;
+      if (grid_hits_[i] < options_.min_hit_fraction * (grid_hits_[i] + static_cast<double>(crossings_[i]))) {
         dm.grid.set_log_odds(i, static_cast<float>(-options_.clamp_log_odds));
       }
     }

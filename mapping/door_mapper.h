@@ -529,7 +529,9 @@ class DoorMapper {
   const MapperOptions& options() const { return options_; }
 
  private:
-  void UpdateCell(int index, float delta, std::vector<int>* went_low);
+  // A cell's log-odds and flags; the finished grid's layer too unless told
+  // (a return marks that layer's cell itself, MapperOptions::mark_normal_beams).
+  void UpdateCell(int index, float delta, std::vector<int>* went_low, bool finished_layer = true);
   // Lines the groups of the freed set that have stopped growing.
   void LineFreedSet(int scan_index, const Vec2& origin);
   // returns: the scan's end points, to extend short dynamic lines (none for
@@ -542,9 +544,10 @@ class DoorMapper {
   bool ExtendAlong(const std::vector<Vec2>& returns, const Vec2& centroid, const Vec2& u, double* s_lo,
                    double* s_hi) const;
   LeafCandidate Observed(const Vec2& a, const Vec2& b, int scan, const Vec2& origin) const;
-  // The unit direction beam b's return e marks along (MapperOptions::
-  // mark_normal_beams): into the surface, along its normal or the beam.
-  Vec2 MarkDirection(const LaserScan& scan, const Pose2& map_T_laser, int b, const Vec2& origin, const Vec2& e) const;
+  // The unit direction beam b's return e marks the finished grid along
+  // (MapperOptions::mark_normal_beams): into the surface along its normal,
+  // or `along` (the beam's direction) where the neighbours show none.
+  Vec2 MarkDirection(const LaserScan& scan, const Pose2& map_T_laser, int b, const Vec2& along, const Vec2& e) const;
   double ClosedScore(const Vec2& hinge, double heading, double length) const;
   // A door's closed heading, and its range relative to it, from the range
   // observed about the hinge, [ref + lo, ref + hi]: the extreme that lines
@@ -583,6 +586,9 @@ class DoorMapper {
   std::vector<uint8_t> flags_;
   std::vector<float> sum_x_, sum_y_;    // mean hit point per cell
   std::vector<uint16_t> hits_;
+  // Returns per cell as the finished grid marks them (its layer's cells,
+  // MapperOptions::mark_normal_beams), for Finish's rules.
+  std::vector<uint16_t> grid_hits_;
   std::vector<uint32_t> crossings_;     // beams that crossed the cell (misses)
   std::vector<int> crossed_scan_;       // the last scan one did (-1: none)
   // The same for the dynamic measurements in transient cells: their own
