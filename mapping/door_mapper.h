@@ -43,15 +43,18 @@ struct MapperOptions {
   // Registration error scatters end points in front of a surface as often as
   // behind it; the cell behind the face is the surface's own.
   double mark_depth_m = 0.025;
-  // Beyond the paper: that far along the surface's normal, where the returns
+  // Beyond the paper: in the finished grid's layer (and for Finish's hit
+  // counts), that far along the surface's normal, where the returns
   // mark_normal_beams beams either side lie within mark_normal_span_m of
   // each other and the return within mark_normal_off_m of their chord (one
   // surface), else along the beam. Along the beam, a return seen at a
   // grazing angle goes hardly deeper than its end point: on a wall off the
   // grid's axes, with registration error, such returns marked the free
-  // cells at the staircase's corners. On 40 worlds turned 45 deg, with
-  // pose noise (draws 1-3), the spurious median went from 0.45-0.60 % to
-  // 0.39-0.52 %. 0: along the beam.
+  // cells at the staircase's corners. On 40 worlds turned 45 deg with pose
+  // noise (draws 1-3), the spurious median went from 0.45-0.60 % to
+  // 0.41-0.52 %, turned 30 deg from 0.29-0.32 % to 0.22-0.31 %. The
+  // detector's layer marks along the beam: marking it along the normal too
+  // lost 3 doors and made a false one in 960 maps. 0: along the beam.
   int mark_normal_beams = 3;
   double mark_normal_span_m = 0.3;
   double mark_normal_off_m = 0.02;
