@@ -54,7 +54,8 @@ struct MapperOptions {
   // noise (draws 1-3), the spurious median went from 0.45-0.60 % to
   // 0.41-0.52 %, turned 30 deg from 0.29-0.32 % to 0.22-0.31 %. The
   // detector's layer marks along the beam: marking it along the normal too
-  // lost 3 doors and made a false one in 960 maps. 0: along the beam.
+  // lost 3 doors, found 1 and made a false one in 960 maps. 0: along the
+  // beam.
   int mark_normal_beams = 3;
   double mark_normal_span_m = 0.3;
   double mark_normal_off_m = 0.02;
