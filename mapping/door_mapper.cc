@@ -106,10 +106,7 @@ void DoorMapper::UpdateCell(int i, float delta, std::vector<int>* went_low, bool
   const float clamp = static_cast<float>(options_.clamp_log_odds);
   const float after = std::clamp(before + delta, -clamp, clamp);
   grid_.set_log_odds(i, after);
-  if (finished_layer && !grid_log_odds_.empty()) {
-    float& g = grid_log_odds_[i];
-    g = std::clamp(g + (delta > 0 ? static_cast<float>(options_.grid_hit_log_odds) : delta), -clamp, clamp);
-  }
+  if (finished_layer) UpdateFinishedLayer(i, delta);
   if (delta < 0) {
     flags_[i] |= kCrossed;
     ++crossings_[i];
@@ -145,14 +142,22 @@ void DoorMapper::UpdateCell(int i, float delta, std::vector<int>* went_low, bool
   }
 }
 
-Vec2 DoorMapper::MarkDirection(const LaserScan& scan, const Pose2& map_T_laser, int b, const Vec2& along,
-                               const Vec2& e) const {
+void DoorMapper::UpdateFinishedLayer(int i, float delta) {
+  if (grid_log_odds_.empty()) return;
+  const float clamp = static_cast<float>(options_.clamp_log_odds);
+  float& g = grid_log_odds_[i];
+  g = std::clamp(g + (delta > 0 ? static_cast<float>(options_.grid_hit_log_odds) : delta), -clamp, clamp);
+}
+
+Vec2 DoorMapper::MarkDirection(const LaserScan& scan, const std::vector<Vec2>& ends, int b, const Vec2& along) const {
   const int k = options_.mark_normal_beams;
   if (k <= 0 || b < k || b + k >= scan.size()) return along;
   for (const int n : {b - k, b + k}) {
     if (!scan.IsValid(n) || scan.IsMaxRange(n)) return along;
   }
-  const Vec2 p = scan.Endpoint(b - k, map_T_laser), q = scan.Endpoint(b + k, map_T_laser);
+  const Vec2& e = ends[b];
+  const Vec2& p = ends[b - k];
+  const Vec2& q = ends[b + k];
   const Vec2 t = q - p;
   const double len = t.norm();
   // The three on one surface: near each other, the middle one on the chord.
@@ -193,6 +198,11 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
   std::vector<int> went_low;
   const float hit = static_cast<float>(options_.hit_log_odds);
   const float miss = static_cast<float>(options_.miss_log_odds);
+  // Every return's end point, once (MarkDirection reads its neighbours').
+  ends_.resize(scan.size());
+  for (int b = 0; b < scan.size(); ++b) {
+    if (scan.IsValid(b) && !scan.IsMaxRange(b)) ends_[b] = scan.Endpoint(b, map_T_laser);
+  }
   for (int b = 0; b < scan.size(); ++b) {
     const bool too_far = scan.IsValid(b) && scan.ranges_m[b] > options_.max_mark_range_m;
     if (scan.IsMaxRange(b) || too_far) {
@@ -210,7 +220,7 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
       continue;
     }
     if (!scan.IsValid(b)) continue;
-    const Vec2 e = scan.Endpoint(b, map_T_laser);
+    const Vec2 e = ends_[b];
     returns.push_back(e);
     // A return marks the cell just beyond the surface it came from: an
     // endpoint on a wall face belongs to the wall. In the finished grid's
@@ -229,14 +239,11 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
     // cell's transient flag decides, as the detector's decides for the rest.
     int j = i;
     if (options_.mark_normal_beams > 0) {
-      const CellIndex m = grid_.WorldToCell(e + options_.mark_depth_m * MarkDirection(scan, map_T_laser, b, along, e));
+      const CellIndex m = grid_.WorldToCell(e + options_.mark_depth_m * MarkDirection(scan, ends_, b, along));
       if (grid_.InBounds(m)) j = grid_.Index(m);
     }
     if (!(flags_[j] & kTransient)) {
-      if (!grid_log_odds_.empty()) {
-        float& g = grid_log_odds_[j];
-        g = std::min(g + static_cast<float>(options_.grid_hit_log_odds), static_cast<float>(options_.clamp_log_odds));
-      }
+      UpdateFinishedLayer(j, hit);
       if (grid_hits_[j] < 65535) ++grid_hits_[j];
     }
     if (flags_[i] & kTransient) {

@@ -548,10 +548,14 @@ class DoorMapper {
   bool ExtendAlong(const std::vector<Vec2>& returns, const Vec2& centroid, const Vec2& u, double* s_lo,
                    double* s_hi) const;
   LeafCandidate Observed(const Vec2& a, const Vec2& b, int scan, const Vec2& origin) const;
-  // The unit direction beam b's return e marks the finished grid along
+  // The finished grid's layer alone: a hit (delta > 0) adds
+  // grid_hit_log_odds, a miss delta (MapperOptions::grid_hit_log_odds).
+  void UpdateFinishedLayer(int index, float delta);
+  // The unit direction beam b's return marks the finished grid along
   // (MapperOptions::mark_normal_beams): into the surface along its normal,
-  // or `along` (the beam's direction) where the neighbours show none.
-  Vec2 MarkDirection(const LaserScan& scan, const Pose2& map_T_laser, int b, const Vec2& along, const Vec2& e) const;
+  // or `along` (the beam's direction) where the neighbours show none. `ends`
+  // holds the scan's end points in the map, by beam.
+  Vec2 MarkDirection(const LaserScan& scan, const std::vector<Vec2>& ends, int b, const Vec2& along) const;
   double ClosedScore(const Vec2& hinge, double heading, double length) const;
   // A door's closed heading, and its range relative to it, from the range
   // observed about the hinge, [ref + lo, ref + hi]: the extreme that lines
@@ -593,6 +597,7 @@ class DoorMapper {
   // Returns per cell as the finished grid marks them (its layer's cells,
   // MapperOptions::mark_normal_beams), for Finish's rules.
   std::vector<uint16_t> grid_hits_;
+  std::vector<Vec2> ends_;  // AddScan's scratch: the scan's end points, by beam
   std::vector<uint32_t> crossings_;     // beams that crossed the cell (misses)
   std::vector<int> crossed_scan_;       // the last scan one did (-1: none)
   // The same for the dynamic measurements in transient cells: their own
