@@ -83,6 +83,7 @@ DoorMapper::DoorMapper(const Vec2& min_corner, const Vec2& max_corner, const Map
   sum_y_.assign(n, 0.0f);
   hits_.assign(n, 0);
   grid_hits_.assign(n, 0);
+  surface_hits_.assign(n, 0);
   crossings_.assign(n, 0);
   crossed_scan_.assign(n, -1);
   if (options_.grid_hit_log_odds > 0) grid_log_odds_.assign(n, 0.0f);
@@ -149,23 +150,23 @@ void DoorMapper::UpdateFinishedLayer(int i, float delta) {
   g = std::clamp(g + (delta > 0 ? static_cast<float>(options_.grid_hit_log_odds) : delta), -clamp, clamp);
 }
 
-Vec2 DoorMapper::MarkDirection(const LaserScan& scan, const std::vector<Vec2>& ends, int b, const Vec2& along) const {
-  const int k = options_.mark_normal_beams;
-  if (k <= 0 || b < k || b + k >= scan.size()) return along;
-  for (const int n : {b - k, b + k}) {
-    if (!scan.IsValid(n) || scan.IsMaxRange(n)) return along;
-  }
+std::optional<Vec2> DoorMapper::SurfaceNormal(const LaserScan& scan, const std::vector<Vec2>& ends, int b,
+                                              const Vec2& along) const {
   const Vec2& e = ends[b];
-  const Vec2& p = ends[b - k];
-  const Vec2& q = ends[b + k];
-  const Vec2 t = q - p;
-  const double len = t.norm();
-  // The three on one surface: near each other, the middle one on the chord.
-  if (len < 1e-6 || len > options_.mark_normal_span_m || std::abs(Cross(t / len, e - p)) > options_.mark_normal_off_m) {
-    return along;
+  for (int k = options_.mark_normal_beams; k >= std::max(1, options_.mark_normal_min_beams); --k) {
+    if (b < k || b + k >= scan.size()) continue;
+    if (!scan.IsValid(b - k) || scan.IsMaxRange(b - k) || !scan.IsValid(b + k) || scan.IsMaxRange(b + k)) continue;
+    const Vec2& p = ends[b - k];
+    const Vec2 t = ends[b + k] - p;
+    const double len = t.norm();
+    // The three on one surface: near each other, the middle one on the chord.
+    if (len < 1e-6 || len > options_.mark_normal_span_m || std::abs(Cross(t / len, e - p)) > options_.mark_normal_off_m) {
+      continue;
+    }
+    const Vec2 normal(-t.y() / len, t.x() / len);
+    return normal.dot(along) < 0 ? Vec2(-normal) : normal;
   }
-  const Vec2 normal(-t.y() / len, t.x() / len);
-  return normal.dot(along) < 0 ? Vec2(-normal) : normal;
+  return std::nullopt;
 }
 
 void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
@@ -198,7 +199,7 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
   std::vector<int> went_low;
   const float hit = static_cast<float>(options_.hit_log_odds);
   const float miss = static_cast<float>(options_.miss_log_odds);
-  // Every return's end point, once (MarkDirection reads its neighbours').
+  // Every return's end point, once (SurfaceNormal reads its neighbours').
   ends_.resize(scan.size());
   for (int b = 0; b < scan.size(); ++b) {
     if (scan.IsValid(b) && !scan.IsMaxRange(b)) ends_[b] = scan.Endpoint(b, map_T_laser);
@@ -238,13 +239,15 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
     // The finished grid's cell, and whether it takes the return: its own
     // cell's transient flag decides, as the detector's decides for the rest.
     int j = i;
-    if (options_.mark_normal_beams > 0) {
-      const CellIndex m = grid_.WorldToCell(e + options_.mark_depth_m * MarkDirection(scan, ends_, b, along));
+    const std::optional<Vec2> normal = SurfaceNormal(scan, ends_, b, along);
+    if (normal) {
+      const CellIndex m = grid_.WorldToCell(e + options_.mark_depth_m * *normal);
       if (grid_.InBounds(m)) j = grid_.Index(m);
     }
     if (!(flags_[j] & kTransient)) {
       UpdateFinishedLayer(j, hit);
       if (grid_hits_[j] < 65535) ++grid_hits_[j];
+      if (normal && surface_hits_[j] < 65535) ++surface_hits_[j];
     }
     if (flags_[i] & kTransient) {
       // A measurement in a cell once seen free: a dynamic object (Fig. 2a).
@@ -456,6 +459,7 @@ void DoorMapper::StartSecondPass() {
   std::fill(sum_y_.begin(), sum_y_.end(), 0.0f);
   std::fill(hits_.begin(), hits_.end(), 0);
   std::fill(grid_hits_.begin(), grid_hits_.end(), 0);
+  std::fill(surface_hits_.begin(), surface_hits_.end(), 0);
   std::fill(crossings_.begin(), crossings_.end(), 0);
   std::fill(crossed_scan_.begin(), crossed_scan_.end(), -1);  // (scans count from 0 again)
   std::fill(dyn_log_odds_.begin(), dyn_log_odds_.end(), 0.0f);
@@ -1580,6 +1584,14 @@ DoorMap DoorMapper::Finish() const {
       if (grid_hits_[i] < options_.min_hit_fraction * (grid_hits_[i] + static_cast<double>(crossings_[i]))) {
         dm.grid.set_log_odds(i, static_cast<float>(-options_.clamp_log_odds));
       }
+    }
+  }
+  // Off any surface: cells only returns without a surface's normal marked,
+  // too few of them to tell a wall from a glimpse of one.
+  if (options_.min_surfaceless_hits > 1 && options_.mark_normal_beams > 0) {
+    for (int i = 0; i < grid_.width() * grid_.height(); ++i) {
+      if (dm.grid.State(i) != CellState::kOccupied || surface_hits_[i] > 0) continue;
+      if (grid_hits_[i] < options_.min_surfaceless_hits) dm.grid.set_log_odds(i, 0.0f);
     }
   }
   // Cut the leaves out: cells in each door's swept sector (the leaf at any

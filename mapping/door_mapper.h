@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -55,10 +56,24 @@ struct MapperOptions {
   // 0.41-0.52 %, turned 30 deg from 0.29-0.32 % to 0.22-0.31 %. The
   // detector's layer marks along the beam: marking it along the normal too
   // lost 3 doors, found 1 and made a false one in 960 maps. 0: along the
-  // beam.
+  // beam. Where the returns that many beams away span more than
+  // mark_normal_span_m or leave the surface, fewer beams either side are
+  // tried, down to mark_normal_min_beams: a wall seen at a grazing angle
+  // spreads 3 beams' returns over more than 0.3 m (at 3 m, seen 15 deg off
+  // its line: 0.3 m), and its returns marked along the beam.
   int mark_normal_beams = 3;
+  int mark_normal_min_beams = 1;
   double mark_normal_span_m = 0.3;
   double mark_normal_off_m = 0.02;
+  // Beyond the paper: a finished-grid cell whose returns no surface's
+  // normal marked (the return's neighbours in its scan lie off its surface,
+  // or beyond it: a wall glimpsed through a gap, a corner, an edge) is not
+  // known to be occupied with fewer than this many of them. Such cells held
+  // most of the spurious cells left on turned worlds with pose noise: on 9
+  // of those maps, 51 of the 115 spurious cells were cells with a single
+  // such return (and 152 of the 10,781 truly occupied ones). 1, or
+  // mark_normal_beams 0 (no return has a normal then): keeps them.
+  int min_surfaceless_hits = 2;
   // Returns from farther than this clear up to it and mark nothing: a small
   // heading error moves far end points by about a cell or more (0.5 deg is
   // 4 cm at 5 m, 9 cm at 10 m), which thickens walls seen at grazing angles.
@@ -551,11 +566,12 @@ class DoorMapper {
   // The finished grid's layer alone: a hit (delta > 0) adds
   // grid_hit_log_odds, a miss delta (MapperOptions::grid_hit_log_odds).
   void UpdateFinishedLayer(int index, float delta);
-  // The unit direction beam b's return marks the finished grid along
-  // (MapperOptions::mark_normal_beams): into the surface along its normal,
-  // or `along` (the beam's direction) where the neighbours show none. `ends`
-  // holds the scan's end points in the map, by beam.
-  Vec2 MarkDirection(const LaserScan& scan, const std::vector<Vec2>& ends, int b, const Vec2& along) const;
+  // The unit normal into the surface beam b's return came from, where its
+  // neighbours in the scan show one (MapperOptions::mark_normal_beams), else
+  // none. `along` is the beam's direction; `ends` holds the scan's end
+  // points in the map, by beam.
+  std::optional<Vec2> SurfaceNormal(const LaserScan& scan, const std::vector<Vec2>& ends, int b,
+                                    const Vec2& along) const;
   double ClosedScore(const Vec2& hinge, double heading, double length) const;
   // A door's closed heading, and its range relative to it, from the range
   // observed about the hinge, [ref + lo, ref + hi]: the extreme that lines
@@ -597,6 +613,9 @@ class DoorMapper {
   // Returns per cell as the finished grid marks them (its layer's cells,
   // MapperOptions::mark_normal_beams), for Finish's rules.
   std::vector<uint16_t> grid_hits_;
+  // Of those, the returns marked along a surface's normal
+  // (MapperOptions::min_surfaceless_hits).
+  std::vector<uint16_t> surface_hits_;
   std::vector<Vec2> ends_;  // AddScan's scratch: the scan's end points, by beam
   std::vector<uint32_t> crossings_;     // beams that crossed the cell (misses)
   std::vector<int> crossed_scan_;       // the last scan one did (-1: none)
