@@ -60,6 +60,8 @@ nlohmann::json EvaluationJson(const mapping::MappingEvaluation& e) {
           {"range_error_rad", e.range_error_rad},
           {"spurious_occupied_fraction", e.spurious_occupied_fraction},
           {"spurious_detached_fraction", e.spurious_detached_fraction},
+          {"occupied_cells", e.occupied_cells},
+          {"true_occupied_cells", e.true_occupied_cells},
           {"per_door", per_door}};
 }
 
@@ -139,6 +141,11 @@ int RunMap(const MapArgs& args) {
                            {"noise_seed", args.noise_seed},
                            {"grid_offset_m", args.grid_offset},
                            {"passes", o.two_pass ? 2 : 1}};
+  long cells[3] = {0, 0, 0};  // the finished grid's cells, by CellState
+  for (int i = 0; i < dm.grid.width() * dm.grid.height(); ++i) ++cells[static_cast<int>(dm.grid.State(i))];
+  report["grid_cells"] = {{"occupied", cells[static_cast<int>(CellState::kOccupied)]},
+                          {"free", cells[static_cast<int>(CellState::kFree)]},
+                          {"unknown", cells[static_cast<int>(CellState::kUnknown)]}};
   const mapping::MapperStats& st = mapper.stats();
   if (st.registered_scans > 0) {
     // How far the added noise put the poses, and how far registration left

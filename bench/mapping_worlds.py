@@ -5,7 +5,9 @@ For each seed: `maps/make_worlds.py --random SEED` draws a world (corridor,
 rooms, 4-6 doors hinged either way and swinging into the room or the
 corridor, a person walking the corridor and one crossing it), `doornav
 simulate` drives it there and back, `doornav map --truth` maps it. Prints one
-row per world and per setting, and the worst door errors.
+row per world and per setting, and the worst door errors; then, per setting,
+the occupied cells over all maps and how many of them the true maps hold
+occupied too (the reports' occupied_cells and true_occupied_cells).
 
   bench/mapping_worlds.py --doornav build/app/doornav --seeds 1-20 [--noise]
                           [--noise-seed N] [--grid-offset M] [--rotate DEG] [--check]
@@ -97,7 +99,8 @@ def main():
                    "false_doors": r["false_doors"], "worst_hinge_error_m": hinge,
                    "worst_length_error_m": length, "closed_heading_off": closed_off, "found": len(found),
                    "spurious_occupied_fraction": r["spurious_occupied_fraction"],
-                   "spurious_detached_fraction": r["spurious_detached_fraction"]}
+                   "spurious_detached_fraction": r["spurious_detached_fraction"],
+                   "occupied_cells": r["occupied_cells"], "true_occupied_cells": r["true_occupied_cells"]}
             rows.append(row)
             print("| %s | %s | %d | %d | %d | %.3f m | %.3f m | %d of %d | %.2f %% | %.2f %% |" % (
                 world, label, row["detectable"], row["matched_detectable"], row["false_doors"], hinge, length,
@@ -118,6 +121,10 @@ def main():
         with open(args.json + ".tmp", "w") as f:
             json.dump({"worlds": rows, "failures": failures}, f, indent=1)
         os.replace(args.json + ".tmp", args.json)
+    for label, _ in settings:
+        mine = [r for r in rows if r["pose_noise"] == label]
+        print("pose noise %s: %d occupied cells over the %d maps, %d of them occupied in the true maps" % (
+            label, sum(r["occupied_cells"] for r in mine), len(mine), sum(r["true_occupied_cells"] for r in mine)))
     for f in failures:
         print("target missed: " + f)
     if not args.work:

@@ -71,7 +71,7 @@ struct MapperOptions {
   // known to be occupied with fewer than this many of them. Such cells held
   // most of the spurious cells left on turned worlds with pose noise: on 9
   // of those maps, 51 of the 115 spurious cells were cells with a single
-  // such return (and 152 of the 10,781 truly occupied ones). 1, or
+  // such return (and 152 of the 10,647 truly occupied ones). 1, or
   // mark_normal_beams 0 (no return has a normal then): keeps them.
   int min_surfaceless_hits = 2;
   // Returns from farther than this clear up to it and mark nothing: a small

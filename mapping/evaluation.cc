@@ -97,13 +97,15 @@ MappingEvaluation Evaluate(const DoorMap& dm, const Scenario& s, const Occupancy
     if (e.doors[k].detectable) continue;
     for (double a = lo[k]; a <= hi[k] + 1e-9; a += 0.02) static_parts.push_back(d.Leaf(a));
   }
-  long occupied = 0, spurious = 0, detached = 0;
+  long occupied = 0, true_occupied = 0, spurious = 0, detached = 0;
   for (int y = 0; y < dm.grid.height(); ++y) {
     for (int x = 0; x < dm.grid.width(); ++x) {
       if (dm.grid.State(CellIndex{x, y}) != CellState::kOccupied) continue;
       ++occupied;
       const Vec2 p = dm.grid.CellToWorld({x, y});
-      if (truth_grid.StateAt(p) != CellState::kFree) continue;
+      const CellState truth = truth_grid.StateAt(p);
+      true_occupied += truth == CellState::kOccupied;
+      if (truth != CellState::kFree) continue;
       bool on_static_part = false;
       for (const Segment& part : static_parts) {
         on_static_part = on_static_part || PointSegmentDistance(p, part) < 1.5 * dm.grid.resolution();
@@ -120,6 +122,8 @@ MappingEvaluation Evaluate(const DoorMap& dm, const Scenario& s, const Occupancy
       detached += !beside_wall;
     }
   }
+  e.occupied_cells = occupied;
+  e.true_occupied_cells = true_occupied;
   e.spurious_occupied_fraction = occupied ? static_cast<double>(spurious) / occupied : 0.0;
   e.spurious_detached_fraction = occupied ? static_cast<double>(detached) / occupied : 0.0;
   return e;

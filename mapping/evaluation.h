@@ -37,6 +37,10 @@ struct MappingEvaluation {
   // the rest thicken a wall by a cell (registration error around the
   // corners of a wall off the grid's axes, make_worlds.py --rotate).
   double spurious_detached_fraction = 0.0;
+  // Cells occupied in ours, and of them those occupied in the true map (how
+  // much of the walls the grid holds: a rule that frees cells lowers both).
+  long occupied_cells = 0;
+  long true_occupied_cells = 0;
   std::vector<DoorRow> doors;
 };
 

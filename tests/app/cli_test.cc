@@ -6,6 +6,8 @@
 #include <string>
 
 #include "core/file_util.h"
+#include "core/ros_map.h"
+#include "core/scenario.h"
 #include "tests/test_util.h"
 
 namespace doornav {
@@ -91,6 +93,33 @@ TEST_F(CliFilesTest, GoodMapIsDescribed) {
   const auto r = RunDoornav(std::string("check ") + DOORNAV_SOURCE_DIR + "/tests/data/tiny_map.yaml");
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("ROS map 4x3 cells at 0.100 m (trinary)"), std::string::npos) << r.out;
+}
+
+TEST_F(CliFilesTest, MapReportCountsTheGridsCellsAndThoseInTheTruesWalls) {
+  const std::string scenario = testing::SourcePath("maps/corridor-partial.scenario.json");
+  const std::string log = Path("run.jsonl");
+  ASSERT_EQ(RunDoornav("simulate " + scenario + " --out " + log).code, 0);
+  const auto r = RunDoornav("map " + log + " --out " + Path("m") + " --truth " + scenario + " --json " + Path("r.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(Path("r.json")));
+  const OccupancyGrid ours = LoadRosMap(Path("m.yaml")).grid;
+  const OccupancyGrid truth = LoadRosMap(LoadScenario(scenario).map_file).grid;
+  long free = 0, unknown = 0, occupied = 0, in_walls = 0;
+  for (int i = 0; i < ours.width() * ours.height(); ++i) {
+    const CellState s = ours.State(i);
+    free += s == CellState::kFree;
+    unknown += s == CellState::kUnknown;
+    if (s != CellState::kOccupied) continue;
+    ++occupied;
+    in_walls += truth.StateAt(ours.CellToWorld({i % ours.width(), i / ours.width()})) == CellState::kOccupied;
+  }
+  EXPECT_GT(occupied, 100);
+  EXPECT_EQ(j["grid_cells"]["free"].get<long>(), free);
+  EXPECT_EQ(j["grid_cells"]["unknown"].get<long>(), unknown);
+  EXPECT_EQ(j["grid_cells"]["occupied"].get<long>(), occupied);
+  EXPECT_EQ(j["occupied_cells"].get<long>(), occupied);
+  EXPECT_EQ(j["true_occupied_cells"].get<long>(), in_walls);
+  EXPECT_GT(in_walls, 0.9 * occupied);
 }
 
 }  // namespace

@@ -968,6 +968,12 @@ TEST(DoorMapperTest, SpuriousCellsBesideAWallAreNotDetached) {
   EXPECT_EQ(wall.spurious_detached_fraction, 0.0);
   EXPECT_GT(phantom.spurious_occupied_fraction, 0.0);
   EXPECT_EQ(phantom.spurious_detached_fraction, phantom.spurious_occupied_fraction);
+  // The truth's own cells are all its walls; the added cell is none of them.
+  long walls = 0;
+  for (int i = 0; i < g.width() * g.height(); ++i) walls += g.State(i) == CellState::kOccupied;
+  EXPECT_EQ(wall.occupied_cells, walls + 1);
+  EXPECT_EQ(wall.true_occupied_cells, walls);
+  EXPECT_EQ(phantom.true_occupied_cells, walls);
 }
 
 TEST(DoorMapperTest, ANearlyClosedLeafIsFoundFromItsDynamicFarHalfExtendedToTheHinge) {
