@@ -259,6 +259,16 @@ void ExpectEveryTarget(const MappingEvaluation& e) {
   EXPECT_LE(e.spurious_occupied_fraction, 0.01);
 }
 
+// Two maps of one log with the same doors: hinges and lengths equal (a
+// rule of the finished grid alone leaves the detector's doors as they are).
+void ExpectSameDoors(const DoorMap& a, const DoorMap& b) {
+  ASSERT_EQ(a.doors.size(), b.doors.size());
+  for (size_t k = 0; k < a.doors.size(); ++k) {
+    EXPECT_EQ(a.doors[k].hinge, b.doors[k].hinge) << k;
+    EXPECT_EQ(a.doors[k].length_m, b.doors[k].length_m) << k;
+  }
+}
+
 // One true door of a world: detectable, found, hinge and length within 5 cm.
 void ExpectFoundWithinFiveCentimetres(const MappingEvaluation& e, const std::string& id) {
   const DoorRow row = RowOf(e, id);
@@ -708,11 +718,7 @@ TEST(DoorMapperTest, TheFinishedGridWeighsAHitAsAMissSoTurnedWallsStayThin) {
   EXPECT_GT(thick.eval.spurious_occupied_fraction, 0.01);
   EXPECT_LE(thin.eval.spurious_occupied_fraction, 0.01);
   EXPECT_LT(thin.eval.spurious_occupied_fraction, 0.8 * thick.eval.spurious_occupied_fraction);
-  ASSERT_EQ(thin.map.doors.size(), thick.map.doors.size());
-  for (size_t k = 0; k < thin.map.doors.size(); ++k) {
-    EXPECT_EQ(thin.map.doors[k].hinge, thick.map.doors[k].hinge);
-    EXPECT_EQ(thin.map.doors[k].length_m, thick.map.doors[k].length_m);
-  }
+  ExpectSameDoors(thin.map, thick.map);
   ExpectEveryTarget(thin.eval);
 }
 
@@ -729,11 +735,7 @@ TEST(DoorMapperTest, AReturnMarksAlongItsSurfacesNormalSoTurnedWallsStayThin) {
   EXPECT_GT(beam.eval.spurious_occupied_fraction, 0.01);
   EXPECT_LE(normal.eval.spurious_occupied_fraction, 0.009);
   EXPECT_LT(normal.eval.spurious_occupied_fraction, 0.8 * beam.eval.spurious_occupied_fraction);
-  ASSERT_EQ(normal.map.doors.size(), beam.map.doors.size());
-  for (size_t k = 0; k < normal.map.doors.size(); ++k) {
-    EXPECT_EQ(normal.map.doors[k].hinge, beam.map.doors[k].hinge);
-    EXPECT_EQ(normal.map.doors[k].length_m, beam.map.doors[k].length_m);
-  }
+  ExpectSameDoors(normal.map, beam.map);
   ExpectEveryTarget(normal.eval);
 }
 
@@ -765,14 +767,8 @@ TEST(DoorMapperTest, ACellOnlyAGlimpseOfAWallMarkedIsNotKnownOccupied) {
   EXPECT_GT(one.eval.spurious_occupied_fraction, 0.012);
   EXPECT_LE(two.eval.spurious_occupied_fraction, 0.008);
   // The rest of the grid stays: a few per cent of the occupied cells go.
-  const auto occupied = [](const OccupancyGrid& g) {
-    int n = 0;
-    for (int i = 0; i < g.width() * g.height(); ++i) n += g.State(i) == CellState::kOccupied;
-    return n;
-  };
-  EXPECT_GT(occupied(two.map.grid), 0.96 * occupied(one.map.grid));
-  ASSERT_EQ(two.map.doors.size(), one.map.doors.size());
-  for (size_t k = 0; k < two.map.doors.size(); ++k) EXPECT_EQ(two.map.doors[k].hinge, one.map.doors[k].hinge);
+  EXPECT_GT(two.eval.occupied_cells, 0.96 * one.eval.occupied_cells);
+  ExpectSameDoors(two.map, one.map);
   ExpectEveryTarget(two.eval);
 }
 
@@ -828,8 +824,7 @@ TEST(DoorMapperTest, ExactPosesStayWhereTheyAreThroughRegistration) {
     differ += with.map.grid.log_odds(i) != without.map.grid.log_odds(i);
   }
   EXPECT_EQ(differ, 0);
-  ASSERT_EQ(with.map.doors.size(), without.map.doors.size());
-  for (size_t k = 0; k < with.map.doors.size(); ++k) EXPECT_EQ(with.map.doors[k].hinge, without.map.doors[k].hinge);
+  ExpectSameDoors(with.map, without.map);
 }
 
 TEST(DoorMapperTest, AClosedLeafLinesUpWithTheOneFaceOfItsWallThatIsSeen) {
