@@ -1037,6 +1037,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
     return a.observation >= 0 ? obs[a.observation] : wall_segments_[-1 - a.observation];
   };
   std::vector<Door> doors;
+  std::vector<int> dynamic_views;  // per door, its angles' dynamic observations
   // Each observation explains one door at most: a door takes the
   // observations of its angles, and later (weaker) hinges do not see them.
   std::vector<bool> explained(obs.size(), false);
@@ -1230,7 +1231,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
         };
         double current = -1.0;  // the taken set's closed_fit, once needed
         for (const Mode& m : modes) {
-          if (!options_.swap_by_closed_score || m.dynamic > 0 ||
+          if (!options_.swap_by_closed_score || (m.dynamic > 0 && !options_.swap_dynamic_by_closed_score) ||
               std::find(taken_modes.begin(), taken_modes.end(), &m) != taken_modes.end()) {
             continue;
           }
@@ -1505,6 +1506,8 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
     }
     d.length_m = length > 0 ? std::clamp(length, options_.leaf_min_m, options_.leaf_max_m) : longest;
     doors.push_back(d);
+    dynamic_views.push_back(0);
+    for (const Mode* m : taken_modes) dynamic_views.back() += m->dynamic;
     if (swept) {
       // A rare angle widens the range only on the door's opening side of
       // its closed heading and within the rotation bound (a line along the
@@ -1525,6 +1528,36 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
         if (a->observation >= 0) explained[a->observation] = true;
       }
     }
+  }
+  // A hinge where another door's leaf swung is no hinge: the leaf passed
+  // through that point (MapperOptions::swept_hinge_margin_m). Of two such
+  // doors, the one with fewer dynamic observations goes (the one whose hinge
+  // lies in the other's sweep, on a tie): random-455's person walked through
+  // r4's open leaf, and lines from its free end made a door there.
+  if (options_.swept_hinge_margin_m > 0) {
+    auto in_sweep = [&](const Door& d, const Vec2& p) {
+      const double r = (p - d.hinge).norm();
+      if (r < options_.min_door_separation_m || r > d.length_m - options_.swept_hinge_inner_m) return false;
+      const double margin = std::asin(std::min(1.0, options_.swept_hinge_margin_m / r));
+      const double a = AngleDiff(std::atan2(p.y() - d.hinge.y(), p.x() - d.hinge.x()), d.closed_heading_rad);
+      return a >= d.opening_min_rad - margin && a <= d.opening_max_rad + margin;
+    };
+    std::vector<bool> drop(doors.size(), false);
+    for (size_t i = 0; i < doors.size(); ++i) {
+      for (size_t j = 0; j < doors.size(); ++j) {
+        if (i == j || drop[i] || drop[j] || !in_sweep(doors[i], doors[j].hinge)) continue;
+        drop[dynamic_views[i] >= dynamic_views[j] ? j : i] = true;
+      }
+    }
+    std::vector<Door> kept;
+    std::vector<std::pair<double, double>> kept_swept;
+    for (size_t i = 0; i < doors.size(); ++i) {
+      if (drop[i]) continue;
+      kept.push_back(doors[i]);
+      if (swept) kept_swept.push_back((*swept)[i]);
+    }
+    doors = std::move(kept);
+    if (swept) *swept = std::move(kept_swept);
   }
   // Ids in order along x, then y.
   std::vector<size_t> order(doors.size());

@@ -256,6 +256,10 @@ struct MapperOptions {
   // hypothesis, with the first angle's length) by closed_score_margin more
   // than the taken one, the two are swapped. false: the first taken stays.
   bool swap_by_closed_score = true;
+  // Also an angle with dynamic observations that a static one taken before
+  // it crowds out (the wall behind the hinge, seen in more leaf views):
+  // random-428's r3 turned 45 deg took the wall, closed heading 3.1 rad off.
+  bool swap_dynamic_by_closed_score = true;
   // A static angle taken (not the first) may be the wall behind the hinge
   // of a door never seen closed: a leaf-long pier between two doorways,
   // seen in leaf-length polygon edges that end in the next doorway. It is
@@ -322,7 +326,12 @@ struct MapperOptions {
   // its middle) is a wall seen with registration error, not a leaf: a leaf
   // that moved leaves free cells behind.
   double max_candidate_on_wall = 0.5;
-  int wall_search_cells = 2;  // "within": this many cells either way
+  // "Within": this many cells either way. (2 took the lines of a leaf that
+  // swung into cells no beam had reached, and stayed there in the grid, for
+  // a wall: near the hinge its other angle is within 2 cells of it for a
+  // quarter of a metre; random-431's r2, random-469's r2 and random-477's r1
+  // were missed in every run.)
+  int wall_search_cells = 1;
   // A door's first angle needs this many dynamic observations (one stray
   // dynamic line on a wall is registration error, a moved leaf is seen in
   // many scans).
@@ -412,6 +421,13 @@ struct MapperOptions {
   double open_cut_distance_m = 0.075;
   // Hinges closer than this are one door (the weaker is dropped).
   double min_door_separation_m = 0.5;
+  // No door's hinge lies where another door's leaf swung: within this of the
+  // swept sector (its range, widened by this much at its extremes), between
+  // min_door_separation_m and the leaf's length less swept_hinge_inner_m
+  // from its hinge (a neighbour's hinge beyond the frame stays). Of the two,
+  // the door with fewer dynamic observations is dropped. 0 turns it off.
+  double swept_hinge_margin_m = 0.05;
+  double swept_hinge_inner_m = 0.1;
   // Beyond the paper, for whole logs (MapAll): a first pass learns which
   // cells are ever transient; a second pass over the same log treats them as
   // transient from its first scan, so a person or a door seen in a cell

@@ -457,6 +457,53 @@ TEST(DoorMapperTest, AWallOnceSeenFreeInAFewCellsIsNoDoorwayBesideOneSeenFreeInM
   EXPECT_GT(wrong.eval.spurious_occupied_fraction, 0.02);  // the leaf left in
 }
 
+TEST(DoorMapperTest, ALeafThatSwungIntoCellsNoBeamHadReachedIsNoWall) {
+  // random-477's r1 and random-469's r2 open away from the corridor and
+  // swung further open, behind where they had stood, into cells no beam had
+  // reached: the leaf's new angle is static in the grid. Near the hinge it
+  // lies within 2 cells of the old angle's dynamic lines for a quarter of a
+  // metre, and those were taken for a wall seen with registration error
+  // (MapperOptions::wall_search_cells 2): the door was missed in every run
+  // and its leaf stayed in the grid.
+  for (const auto& [seed, id] : {std::pair<int, const char*>{477, "r1"}, {469, "r2"}}) {
+    const MappedWorld w = MapRandomWorld(seed);
+    ExpectFoundWithinFiveCentimetres(w.eval, id);
+    ExpectEveryTarget(w.eval);
+    MapperOptions wider;
+    wider.wall_search_cells = 2;
+    const MappedWorld missed = MapRandomWorld(seed, wider);
+    EXPECT_TRUE(RowOf(missed.eval, id).found.empty()) << seed;
+    EXPECT_GT(missed.eval.spurious_occupied_fraction, 0.01) << seed;
+  }
+}
+
+TEST(DoorMapperTest, AnAngleWithDynamicViewsMayTakeTheWallBehindTheHingesPlace) {
+  // random-428 turned 45 deg, draw 1: r3's second angle has 5 dynamic
+  // views, the wall behind its hinge none but more leaf views; the wall was
+  // taken first, the leaf's angle (seen with it) left out and not weighed
+  // for a swap, and the closed heading was the wall's.
+  const MappedWorld w = MapRandomWorld(428, WithPoseNoise(), 45);
+  ExpectFoundWithinFiveCentimetres(w.eval, "r3");
+  EXPECT_LT(RowOf(w.eval, "r3").closed_heading_error_rad, 0.1);
+  ExpectEveryTarget(w.eval);
+  MapperOptions static_only = WithPoseNoise();
+  static_only.swap_dynamic_by_closed_score = false;
+  EXPECT_GT(RowOf(MapRandomWorld(428, static_only, 45).eval, "r3").closed_heading_error_rad, 3.0);
+}
+
+TEST(DoorMapperTest, NoHingeWhereAnotherDoorsLeafSwung) {
+  // random-455, draw 1: a person walked through r4's open leaf, and lines
+  // from the leaf's free end made a door there, 0.68 m from r4's hinge and
+  // on its leaf's most open angle.
+  const MappedWorld w = MapRandomWorld(455, WithPoseNoise());
+  ExpectEveryTarget(w.eval);
+  MapperOptions anywhere = WithPoseNoise();
+  anywhere.swept_hinge_margin_m = 0.0;
+  const MappedWorld two = MapRandomWorld(455, anywhere);
+  EXPECT_EQ(two.eval.false_doors, 1);
+  EXPECT_EQ(two.map.doors.size(), w.map.doors.size() + 1);
+}
+
 TEST(DoorMapperTest, TheWallsFarFaceThroughTheHingeDoesNotPlaceIt) {
   // random-414's r3 is recessed in its wall, its hinge near the room's
   // face, and seen open in the room only (0.78 rad, and one view of its
@@ -504,6 +551,9 @@ TEST(DoorMapperTest, ALeafSeenSwingingInPolygonEdgesAloneHasAHinge) {
   const MapperOptions noisy = WithPoseNoise();
   MapperOptions dynamic_only = noisy;
   dynamic_only.swing_hypotheses = false;
+  // (With the wall test 2 cells wide, as when the rule was found: 1 keeps
+  // more dynamic lines, and those find the door without the rule.)
+  dynamic_only.wall_search_cells = 2;
   const MappedWorld w = MapRandomWorld(314, noisy);
   ExpectFoundWithinFiveCentimetres(w.eval, "r1");
   EXPECT_EQ(w.eval.false_doors, 0);
@@ -621,6 +671,7 @@ TEST(DoorMapperTest, ADoorThatStoodLongAtOneAngleNeedsFewerDynamicViewsAtTheNext
   ExpectEveryTarget(w.eval);
   MapperOptions strict;
   strict.min_dynamic_observations_after_long = strict.min_dynamic_observations;
+  strict.wall_search_cells = 2;  // (as then: 1 keeps more dynamic views)
   EXPECT_EQ(MapRandomWorld(68, strict).eval.missed, 1);
 }
 
@@ -838,6 +889,10 @@ TEST(DoorMapperTest, AClosedLeafLinesUpWithTheOneFaceOfItsWallThatIsSeen) {
   const MapperOptions wide = WithPoseNoise();
   MapperOptions narrow = wide;
   narrow.closed_band_m = 0.025;
+  // (With the wall test 2 cells wide, as when the band was found: 1 keeps
+  // more of the leaf's dynamic lines, and the closed heading comes out
+  // right without the band.)
+  narrow.wall_search_cells = 2;
   const DoorRow faced = RowOf(MapRandomWorld(34, wide).eval, "r2");
   const DoorRow missed = RowOf(MapRandomWorld(34, narrow).eval, "r2");
   ASSERT_FALSE(faced.found.empty());
