@@ -1534,6 +1534,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
   // doors, the one with fewer dynamic observations goes (the one whose hinge
   // lies in the other's sweep, on a tie): random-455's person walked through
   // r4's open leaf, and lines from its free end made a door there.
+  std::vector<bool> drop(doors.size(), false);
   if (options_.swept_hinge_margin_m > 0) {
     auto in_sweep = [&](const Door& d, const Vec2& p) {
       const double r = (p - d.hinge).norm();
@@ -1542,26 +1543,18 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       const double a = AngleDiff(std::atan2(p.y() - d.hinge.y(), p.x() - d.hinge.x()), d.closed_heading_rad);
       return a >= d.opening_min_rad - margin && a <= d.opening_max_rad + margin;
     };
-    std::vector<bool> drop(doors.size(), false);
     for (size_t i = 0; i < doors.size(); ++i) {
       for (size_t j = 0; j < doors.size(); ++j) {
         if (i == j || drop[i] || drop[j] || !in_sweep(doors[i], doors[j].hinge)) continue;
         drop[dynamic_views[i] >= dynamic_views[j] ? j : i] = true;
       }
     }
-    std::vector<Door> kept;
-    std::vector<std::pair<double, double>> kept_swept;
-    for (size_t i = 0; i < doors.size(); ++i) {
-      if (drop[i]) continue;
-      kept.push_back(doors[i]);
-      if (swept) kept_swept.push_back((*swept)[i]);
-    }
-    doors = std::move(kept);
-    if (swept) *swept = std::move(kept_swept);
   }
-  // Ids in order along x, then y.
-  std::vector<size_t> order(doors.size());
-  std::iota(order.begin(), order.end(), 0);
+  // The doors kept, ids in order along x, then y.
+  std::vector<size_t> order;
+  for (size_t i = 0; i < doors.size(); ++i) {
+    if (!drop[i]) order.push_back(i);
+  }
   std::sort(order.begin(), order.end(), [&](size_t i, size_t j) {
     const Vec2& a = doors[i].hinge;
     const Vec2& b = doors[j].hinge;
