@@ -751,21 +751,32 @@ double DoorMapper::FrameDistance(const Vec2& hinge, double heading, double from_
   return -1.0;  // no frame within reach
 }
 
+bool DoorMapper::NearOccupied(const Vec2& p) const {
+  const CellIndex c = grid_.WorldToCell(p);
+  const int r = options_.wall_search_cells;
+  for (int dy = -r; dy <= r; ++dy) {
+    for (int dx = -r; dx <= r; ++dx) {
+      const CellIndex n{c.x + dx, c.y + dy};
+      if (grid_.InBounds(n) && grid_.State(n) == CellState::kOccupied) return true;
+    }
+  }
+  return false;
+}
+
 bool DoorMapper::LiesOnWall(const LeafCandidate& c) const {
   int on = 0, samples = 0;
-  const int r = options_.wall_search_cells;
-  for (double t = 0.2; t <= 0.8 + 1e-9; t += 0.05, ++samples) {
-    const CellIndex ci = grid_.WorldToCell(c.a + t * (c.b - c.a));
-    bool occupied = false;
-    for (int dy = -r; dy <= r && !occupied; ++dy) {
-      for (int dx = -r; dx <= r && !occupied; ++dx) {
-        const CellIndex n{ci.x + dx, ci.y + dy};
-        occupied = grid_.InBounds(n) && grid_.State(n) == CellState::kOccupied;
-      }
-    }
-    on += occupied;
-  }
+  for (double t = 0.2; t <= 0.8 + 1e-9; t += 0.05, ++samples) on += NearOccupied(c.a + t * (c.b - c.a));
   return on > options_.max_candidate_on_wall * samples;
+}
+
+bool DoorMapper::EndsOnWall(const Vec2& near_end, const Vec2& far_end) const {
+  if (options_.wall_end_m <= 0) return false;
+  const Vec2 u = (near_end - far_end).normalized();
+  int on = 0, samples = 0;
+  for (double s = 0.5 * grid_.resolution(); s <= options_.wall_end_m + 1e-9; s += grid_.resolution(), ++samples) {
+    on += NearOccupied(far_end + s * u);
+  }
+  return samples > 0 && on > options_.max_candidate_on_wall * samples;
 }
 
 namespace {
@@ -781,6 +792,7 @@ struct AtHinge {
   bool free_held_free = false;
   bool ends_in_free = true;  // free cells past its far end (a polygon edge: EndsInFree)
   bool seen_to_end = true;   // and seen free in its own scan (DoorMapper::EndsInView)
+  bool ends_on_wall = false;  // a dynamic view whose far end lies on the wall (DoorMapper::EndsOnWall)
 };
 
 // Observations at one hinge whose headings lie close together: one angle.
@@ -971,9 +983,13 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       if ((0.5 * (cj.a + cj.b) - mi).norm() > 0.5 * (li + lj) + 2 * search) continue;
       Vec2 p, fi, fj;
       double diff;
-      if (!meet(i, j, min_sin, &p, &fi, &fj, &diff) || !is_leaf(j, fj)) continue;
+      if (!meet(i, j, min_sin, &p, &fi, &fj, &diff)) continue;
       if (diff < options_.min_angle_diff_rad || diff > options_.max_rotation_rad) continue;
-      add_hypothesis(p, Cluster::kLeaves);
+      if (is_leaf(j, fj)) {
+        add_hypothesis(p, Cluster::kLeaves);
+      } else if (options_.wall_piece_flush_hypotheses && diff <= options_.wall_piece_max_turn_rad) {
+        add_hypothesis(p, Cluster::kFlush);
+      }
     }
   }
   // A leaf seen swinging in leaf-length polygon edges only (no cell of it
@@ -1075,7 +1091,8 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
         const Vec2& near_end = far == obs[k].a ? obs[k].b : obs[k].a;
         at.push_back({std::atan2(far.y() - centre.y(), far.x() - centre.x()), (far - centre).norm(), obs[k].scan, dynamic,
                       static_cast<int>(k), dynamic && obs[k].freed, dynamic && obs[k].free_held_free,
-                      dynamic || EndsInFree(near_end, far), EndsInView(obs[k], dynamic, near_end, far)});
+                      dynamic || EndsInFree(near_end, far), EndsInView(obs[k], dynamic, near_end, far),
+                      dynamic && EndsOnWall(near_end, far)});
       }
       // Wall edges through the hinge: the wall on either side of it, as an
       // angle of the leaf when the edge runs on for a leaf's length (a closed
@@ -1133,12 +1150,26 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       // (a door that stood at one angle until it swung, seen as a leaf line
       // once): they widen the swept range the leaf is cut out over.
       std::vector<Mode> rare;
+      // (An angle of wall edges seen in few scans, never together with an
+      // angle of many dynamic views: MapperOptions::few_wall_edges_min_dynamic.)
+      Mode most_moved;
+      for (const Mode& m : modes) {
+        if (m.dynamic > most_moved.dynamic) most_moved = m;
+      }
+      const bool moved_much =
+          options_.few_wall_edges_min_dynamic > 0 && most_moved.dynamic >= options_.few_wall_edges_min_dynamic;
+      auto min_scans = [&](const Mode& m) {
+        if (m.leaf_views > 0) return options_.min_mode_observations;
+        const double rarer = static_cast<double>(std::min(m.scans.size(), most_moved.scans.size()));
+        const bool apart = moved_much && SharedScans(m, most_moved) <= options_.max_shared_scans * rarer;
+        const bool held = m.ever_free_cells < options_.min_ever_free_cells;
+        return apart && held ? options_.min_mode_observations : options_.min_wall_edge_scans;
+      };
       modes.erase(std::remove_if(modes.begin(), modes.end(),
                                  [&](const Mode& m) {
                                    if (m.dynamic > 0) return false;
                                    const bool walls_only = m.leaf_views == 0;
-                                   const bool drop = static_cast<int>(m.scans.size()) <
-                                                     (walls_only ? options_.min_wall_edge_scans : options_.min_mode_observations);
+                                   const bool drop = static_cast<int>(m.scans.size()) < min_scans(m);
                                    if (drop && !walls_only) rare.push_back(m);
                                    return drop;
                                  }),
@@ -1348,10 +1379,20 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
           // and the wall face beside it; when their direction disagrees with
           // the mode's dynamic lines, only the dynamic ones are the leaf:
           // random-120's r5, 0.13 rad apart, moved the hinge 6 cm.)
+          // (Dynamic views that run on into the wall past the frame are
+          // no such evidence: MapperOptions::wall_end_m.)
           bool dynamic_only = false;
-          if (m->dynamic >= options_.min_dynamic_for_fit && m->dynamic < static_cast<int>(m->members.size())) {
+          const int leaf_dynamic = static_cast<int>(std::count_if(
+              m->members.begin(), m->members.end(), [](const AtHinge* a) { return a->dynamic && !a->ends_on_wall; }));
+          if (leaf_dynamic >= options_.min_dynamic_for_fit && m->dynamic < static_cast<int>(m->members.size())) {
             Vec2 dyn = Vec2::Zero(), stat = Vec2::Zero();
-            for (const AtHinge* a : m->members) (a->dynamic ? dyn : stat) += direction(a);
+            for (const AtHinge* a : m->members) {
+              if (!a->dynamic) {
+                stat += direction(a);
+              } else if (!a->ends_on_wall) {
+                dyn += direction(a);
+              }
+            }
             dynamic_only = std::abs(AngleDiff(std::atan2(dyn.y(), dyn.x()), std::atan2(stat.y(), stat.x()))) >
                            options_.max_static_dynamic_angle_rad;
           }
@@ -1360,7 +1401,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
           // view a few centimetres off moves it far: random-87's r4, draw 1,
           // 9.5 cm.)
           auto used = [&](const AtHinge* a) {
-            if (dynamic_only && !a->dynamic) return false;
+            if (dynamic_only && (!a->dynamic || a->ends_on_wall)) return false;
             if (!with_far_faces && far_face(a)) return false;
             return !m->swing || std::abs(AngleDiff(a->heading, ref)) >= options_.min_angle_diff_rad;
           };

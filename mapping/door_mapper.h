@@ -2,6 +2,7 @@
 #define DOORNAV_MAPPING_DOOR_MAPPER_H_
 
 #include <Eigen/Core>
+#include <cmath>
 #include <functional>
 #include <optional>
 #include <random>
@@ -155,6 +156,19 @@ struct MapperOptions {
   // scans: registration error makes stray dynamic lines by walls, and a
   // closed door by the robot's way is seen in many scans.
   int min_wall_edge_scans = 10;
+  // Unless another angle at the hinge has at least this many dynamic views,
+  // the two are never seen together (max_shared_scans), and fewer than
+  // min_ever_free_cells cells along the wall edges' angle were ever seen
+  // free (the grid holds a leaf there that no beam saw go): then
+  // min_mode_observations scans. Stray dynamic lines by a wall are few; a
+  // door that stood open for long and was seen closed only in passing is
+  // not (random-417's r1, closed flush in the corridor's end wall: 5 scans
+  // at the log's start, then open in 90, its closed cells hidden behind its
+  // leaf; random-440's r2 turned 10 and 30 deg). (Without the test of free
+  // cells, the room's face of random-414's r3, a recessed door, seen in 8
+  // scans, was taken for its closed angle turned 30 deg with draw 2: hinge
+  // 10 cm off.) 0: always min_wall_edge_scans.
+  int few_wall_edges_min_dynamic = 10;
   // A leaf-length polygon edge at the hinge that is a piece of a wall (the
   // wall runs on past its far end: no leaf view) counts as a wall edge
   // through the hinge. A closed flush leaf is such a piece: random-262's r3
@@ -167,6 +181,17 @@ struct MapperOptions {
   // off) are mended, one door (random-92's r6, none) has its closed
   // heading 2.0 rad off. false: such pieces are left out.
   bool wall_pieces_as_wall_edges = true;
+  // Such a piece whose line a dynamic candidate's meets at an end of each is
+  // a flush hypothesis (a closed leaf that the grid holds between its frame
+  // and a corner is a wall piece, random-417's r1, and may cross no longer
+  // wall edge there).
+  bool wall_piece_flush_hypotheses = true;
+  // ... when the candidate turns at most this far from the piece. The wall
+  // behind any hinge meets its leaf at pi less the leaf's opening, and as a
+  // hypothesis it made a false door of random-470's r6 turned 45 deg (draw
+  // 1: its one seen angle and the wall, 19 cm off), so a door opened past
+  // 90 deg from a closed flush leaf is found from other hypotheses only.
+  double wall_piece_max_turn_rad = M_PI_2;
   // Leaves at least this far apart in angle are distinguishable; at most
   // ~150 deg of rotation (the paper: 180 deg; but a leaf and the wall behind
   // its hinge meet at up to 180 deg, and a piece of that wall seen a few
@@ -332,6 +357,16 @@ struct MapperOptions {
   // quarter of a metre; random-431's r2, random-469's r2 and random-477's r1
   // were missed in every run.)
   int wall_search_cells = 1;
+  // A dynamic view whose last wall_end_m before its far end (seen from the
+  // hinge) lies on the wall, in the sense of the test above, may run on
+  // past the frame into the wall: it does not make its angle's hinge fit
+  // one of dynamic views only (min_dynamic_for_fit below). random-240's r1,
+  // closed flush: two dynamic lines ran 0.3 m past its frame, tilted 0.06
+  // rad by the wall's face, and the hinge fitted to them alone was 10.5 cm
+  // off. (Such views stay views of the leaf: random-67's r1 closed into
+  // cells that were free while it stood open, and its closed views' last
+  // 0.15 m are static, in the grid.) 0: not tested.
+  double wall_end_m = 0.25;
   // A door's first angle needs this many dynamic observations (one stray
   // dynamic line on a wall is registration error, a moved leaf is seen in
   // many scans).
@@ -348,8 +383,9 @@ struct MapperOptions {
   // The hinge is fitted to every line of the door's angles; at an angle
   // whose static lines' mean direction differs from its dynamic lines' by
   // more than max_static_dynamic_angle_rad (when it has at least
-  // min_dynamic_for_fit dynamic ones), to the dynamic ones only: a polygon
-  // edge from the wall face beside a closed leaf to the leaf is no leaf.
+  // min_dynamic_for_fit dynamic ones, not counting those that end on the
+  // wall, wall_end_m), to those dynamic ones only: a polygon edge from the
+  // wall face beside a closed leaf to the leaf is no leaf.
   int min_dynamic_for_fit = 2;
   double max_static_dynamic_angle_rad = 0.05;
   // Each angle's lines weigh, together, their count to this power (0: every
@@ -615,7 +651,12 @@ class DoorMapper {
   // Cells once seen free (kEverLow) on the line from hinge at heading,
   // 0.15 m to leaf_min_m - 0.05 m out.
   int EverFreeCellsAlong(const Vec2& hinge, double heading) const;
+  // Whether an occupied cell lies within MapperOptions::wall_search_cells of p.
+  bool NearOccupied(const Vec2& p) const;
   bool LiesOnWall(const LeafCandidate& c) const;
+  // Whether the last MapperOptions::wall_end_m of the line from near_end to
+  // far_end lies on the wall (as LiesOnWall tests a candidate's middle).
+  bool EndsOnWall(const Vec2& near_end, const Vec2& far_end) const;
   Pose2 Register(const Pose2& guess, const LaserScan& scan) const;
 
   MapperOptions options_;

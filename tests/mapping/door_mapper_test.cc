@@ -504,6 +504,64 @@ TEST(DoorMapperTest, NoHingeWhereAnotherDoorsLeafSwung) {
   EXPECT_EQ(two.map.doors.size(), w.map.doors.size() + 1);
 }
 
+TEST(DoorMapperTest, AClosedFlushLeafSeenInAFewScansIsAnAngleBesideOneThatMovedMuch) {
+  // random-417's r1 stood closed flush in the corridor's end wall, seen
+  // reaching its hinge in 5 scans at the log's start, then open into the
+  // corridor in about 90 (its closed cells hidden behind it, held occupied
+  // in the grid). Its closed lines run on into the frame and the end wall:
+  // wall pieces, which made no hinge hypothesis, and an angle of wall edges
+  // in fewer than min_wall_edge_scans scans.
+  const MappedWorld w = MapRandomWorld(417);
+  ExpectFoundWithinFiveCentimetres(w.eval, "r1");
+  ExpectEveryTarget(w.eval);
+  MapperOptions many_scans;
+  many_scans.few_wall_edges_min_dynamic = 0;
+  MapperOptions no_piece_hypotheses;
+  no_piece_hypotheses.wall_piece_flush_hypotheses = false;
+  for (const MapperOptions& o : {many_scans, no_piece_hypotheses}) {
+    const MappedWorld missed = MapRandomWorld(417, o);
+    EXPECT_TRUE(RowOf(missed.eval, "r1").found.empty());
+    EXPECT_GT(missed.eval.spurious_occupied_fraction, 0.01);
+  }
+  // Not so an angle along whose cells beams once passed: the room's face of
+  // random-414's r3, a recessed door never seen closed, in 8 scans apart
+  // from its open angle (turned 30 deg, draw 2), which pulled the hinge 10
+  // cm along the wall.
+  MapperOptions draw2 = WithPoseNoise();
+  draw2.seed = 2;
+  ExpectFoundWithinFiveCentimetres(MapRandomWorld(414, draw2, 30).eval, "r3");
+}
+
+TEST(DoorMapperTest, TheWallBehindAHingeIsNoClosedFlushLeafForAHypothesis) {
+  // random-470's r6 turned 45 deg is seen at one angle only (not
+  // detectable). With pose noise (draw 1) its dynamic lines meet the wall
+  // behind its hinge, a wall piece, 2.5 rad away; as a flush hypothesis
+  // that made a door of its angle and the wall, 19 cm off its hinge.
+  const MappedWorld w = MapRandomWorld(470, WithPoseNoise(), 45);
+  EXPECT_EQ(w.eval.false_doors, 0);
+  EXPECT_EQ(w.eval.missed, 0);
+  MapperOptions any_turn = WithPoseNoise();
+  any_turn.wall_piece_max_turn_rad = M_PI;
+  const MappedWorld false_door = MapRandomWorld(470, any_turn, 45);
+  EXPECT_EQ(false_door.eval.false_doors, 1);
+  EXPECT_EQ(false_door.map.doors.size(), w.map.doors.size() + 1);
+}
+
+TEST(DoorMapperTest, DynamicLinesThatRunPastTheFrameDoNotPlaceTheHingeAlone) {
+  // random-240's r1 is flush with its wall. Two dynamic lines at its closed
+  // angle run 0.3 m past its frame along the wall's face, tilted 0.06 rad
+  // from the 125 wall edges through the hinge, and the hinge was fitted to
+  // them alone (their direction differs from the static lines', as a
+  // polygon edge bridging a leaf and its wall's face would).
+  const MappedWorld w = MapRandomWorld(240);
+  ExpectFoundWithinFiveCentimetres(w.eval, "r1");
+  EXPECT_LT(RowOf(w.eval, "r1").hinge_error_m, 0.02);
+  ExpectEveryTarget(w.eval);
+  MapperOptions untested;
+  untested.wall_end_m = 0.0;
+  EXPECT_GT(RowOf(MapRandomWorld(240, untested).eval, "r1").hinge_error_m, 0.08);
+}
+
 TEST(DoorMapperTest, TheWallsFarFaceThroughTheHingeDoesNotPlaceIt) {
   // random-414's r3 is recessed in its wall, its hinge near the room's
   // face, and seen open in the room only (0.78 rad, and one view of its
@@ -565,9 +623,13 @@ TEST(DoorMapperTest, AClosedFlushLeafSeenAsAPieceOfWallIsAWallEdgeThroughTheHing
   // line for the log's first 23 scans and open later. Its closed views are
   // polygon edges that run on into the wall past its far end (pieces of
   // wall, no leaf views), and the wall edges through its hinge there were
-  // seen in 4 scans, too few for an angle of wall edges alone.
+  // seen in 4 scans, too few for an angle of wall edges alone. (Unless
+  // another angle moved much, few_wall_edges_min_dynamic: that finds r3
+  // from those 4 scans as well, so the mutation runs without it, as when
+  // this rule was found.)
   MapperOptions leaves_only;
   leaves_only.wall_pieces_as_wall_edges = false;
+  leaves_only.few_wall_edges_min_dynamic = 0;
   const MappedWorld w = MapRandomWorld(262);
   ExpectFoundWithinFiveCentimetres(w.eval, "r3");
   EXPECT_LT(RowOf(w.eval, "r3").closed_heading_error_rad, 0.1);
