@@ -957,8 +957,12 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
     Vec2 sum = Vec2::Zero();
     int count = 0;
     // In the order weighed: a dynamic candidate with another leaf line, with
-    // a wall edge (flush), or two polygon edges of a swing.
-    enum Kind { kLeaves, kFlush, kSwing } kind = kLeaves;
+    // a wall edge (flush), with a wall piece (flush: MapperOptions::
+    // wall_piece_flush_hypotheses), or two polygon edges of a swing. (Pieces
+    // apart from wall edges: joined, they moved random-389's r2's flush
+    // hypothesis 7 cm, where its open angle, seen in 3 scans, was not
+    // gathered, with draw 2.)
+    enum Kind { kLeaves, kFlush, kPiece, kSwing } kind = kLeaves;
     Vec2 centre() const { return sum / count; }
   };
   std::vector<Cluster> clusters;
@@ -988,7 +992,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       if (is_leaf(j, fj)) {
         add_hypothesis(p, Cluster::kLeaves);
       } else if (options_.wall_piece_flush_hypotheses && diff <= options_.wall_piece_max_turn_rad) {
-        add_hypothesis(p, Cluster::kFlush);
+        add_hypothesis(p, Cluster::kPiece);
       }
     }
   }

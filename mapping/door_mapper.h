@@ -182,14 +182,15 @@ struct MapperOptions {
   // heading 2.0 rad off. false: such pieces are left out.
   bool wall_pieces_as_wall_edges = true;
   // Such a piece whose line a dynamic candidate's meets at an end of each is
-  // a flush hypothesis (a closed leaf that the grid holds between its frame
-  // and a corner is a wall piece, random-417's r1, and may cross no longer
-  // wall edge there).
+  // a flush hypothesis, weighed after the wall edges' (a closed leaf that
+  // the grid holds between its frame and a corner is a wall piece,
+  // random-417's r1, and may cross no longer wall edge there).
   bool wall_piece_flush_hypotheses = true;
   // ... when the candidate turns at most this far from the piece. The wall
   // behind any hinge meets its leaf at pi less the leaf's opening, and as a
-  // hypothesis it made a false door of random-470's r6 turned 45 deg (draw
-  // 1: its one seen angle and the wall, 19 cm off), so a door opened past
+  // hypothesis (joined with the wall edges', before the pieces' were a kind
+  // of their own) it made a false door of random-470's r6 turned 45 deg
+  // (draw 1: its one seen angle and the wall, 19 cm off), so a door opened past
   // 90 deg from a closed flush leaf is found from other hypotheses only.
   double wall_piece_max_turn_rad = M_PI_2;
   // Leaves at least this far apart in angle are distinguishable; at most

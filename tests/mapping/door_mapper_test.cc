@@ -530,21 +530,26 @@ TEST(DoorMapperTest, AClosedFlushLeafSeenInAFewScansIsAnAngleBesideOneThatMovedM
   MapperOptions draw2 = WithPoseNoise();
   draw2.seed = 2;
   ExpectFoundWithinFiveCentimetres(MapRandomWorld(414, draw2, 30).eval, "r3");
+  // And the pieces' hypotheses come after the wall edges' (random-389's
+  // r2, draw 2: its flush hypothesis, joined by theirs, moved 7 cm, to
+  // where its open angle, seen in 3 scans, was not gathered).
+  ExpectFoundWithinFiveCentimetres(MapRandomWorld(389, draw2).eval, "r2");
 }
 
 TEST(DoorMapperTest, TheWallBehindAHingeIsNoClosedFlushLeafForAHypothesis) {
   // random-470's r6 turned 45 deg is seen at one angle only (not
   // detectable). With pose noise (draw 1) its dynamic lines meet the wall
   // behind its hinge, a wall piece, 2.5 rad away; as a flush hypothesis
-  // that made a door of its angle and the wall, 19 cm off its hinge.
+  // joined with the wall edges' (before the pieces' hypotheses were a kind
+  // of their own) that made a door of its angle and the wall, 19 cm off its
+  // hinge. (With the kinds apart, the bound at pi makes no false door here
+  // either; the bound stays, for the reason MapperOptions gives.)
   const MappedWorld w = MapRandomWorld(470, WithPoseNoise(), 45);
   EXPECT_EQ(w.eval.false_doors, 0);
   EXPECT_EQ(w.eval.missed, 0);
   MapperOptions any_turn = WithPoseNoise();
   any_turn.wall_piece_max_turn_rad = M_PI;
-  const MappedWorld false_door = MapRandomWorld(470, any_turn, 45);
-  EXPECT_EQ(false_door.eval.false_doors, 1);
-  EXPECT_EQ(false_door.map.doors.size(), w.map.doors.size() + 1);
+  EXPECT_EQ(MapRandomWorld(470, any_turn, 45).eval.false_doors, 0);
 }
 
 TEST(DoorMapperTest, DynamicLinesThatRunPastTheFrameDoNotPlaceTheHingeAlone) {
