@@ -812,6 +812,11 @@ struct Mode {
   bool swing = false;
 };
 
+// The upper quartile of sorted, non-empty values.
+double UpperQuartile(const std::vector<double>& sorted) {
+  return sorted[std::min(sorted.size() - 1, sorted.size() * 3 / 4)];
+}
+
 // Where the line through a along u crosses the line through b along v (unit
 // directions); false when they are nearer parallel than min_sin.
 bool Crossing(const Vec2& a, const Vec2& u, const Vec2& b, const Vec2& v, double min_sin, Vec2* p) {
@@ -1469,16 +1474,24 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
     // (Of every view, or of those that end in free space.)
     enum Views { kEvery, kFreeEnded };
     auto length_at = [&](const Mode& m, Views views) {
-      std::vector<double> far;
+      // The far ends' distances of the views counted, and of the dynamic
+      // views and the static ones that end in free space (for the rule
+      // after the group's).
+      std::vector<double> far, dynamic, free_static;
       for (const AtHinge* a : m.members) {
         if (a->far_m < 0) continue;  // a wall edge: no length
-        if (views == kFreeEnded && !a->ends_in_free) continue;
         const LeafCandidate& o = obs[a->observation];
-        far.push_back(std::max((o.a - hinge).norm(), (o.b - hinge).norm()));
+        const double d = std::max((o.a - hinge).norm(), (o.b - hinge).norm());
+        if (a->dynamic) {
+          dynamic.push_back(d);
+        } else if (a->ends_in_free) {
+          free_static.push_back(d);
+        }
+        if (views == kFreeEnded && !a->ends_in_free) continue;
+        far.push_back(d);
       }
       if (far.empty()) return 0.0;
       std::sort(far.begin(), far.end());
-      const double upper_quartile = far[std::min(far.size() - 1, far.size() * 3 / 4)];
       // The longest views as a group: those within length_group_window_m of
       // the min_length_observations-th longest (a few longer stray views
       // do not count); when they are at least length_group_fraction of
@@ -1489,10 +1502,26 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       const double top = far[far.size() - k];
       const auto first = std::lower_bound(far.begin(), far.end(), top - options_.length_group_window_m);
       const size_t group = static_cast<size_t>(far.end() - first);
-      if (options_.length_group_fraction <= 0 || group < options_.length_group_fraction * far.size()) {
-        return upper_quartile;
+      double length = UpperQuartile(far);
+      if (options_.length_group_fraction > 0 && group >= options_.length_group_fraction * far.size()) {
+        length = std::max(length, *(first + group / 2));
       }
-      return std::max(upper_quartile, *(first + group / 2));
+      // The leaf's far cells never turned transient (its hits there went
+      // into the grid): its dynamic views stop short where its static views
+      // that end in free space go on. Then those static views' upper
+      // quartile, if longer: when the longest of them agree (a few stray
+      // long views do not).
+      if (options_.static_past_dynamic_m > 0 && dynamic.size() >= k && free_static.size() >= k) {
+        std::sort(dynamic.begin(), dynamic.end());
+        std::sort(free_static.begin(), free_static.end());
+        const auto past = std::upper_bound(free_static.begin(), free_static.end(),
+                                           UpperQuartile(dynamic) + options_.static_past_dynamic_m);
+        if (static_cast<size_t>(free_static.end() - past) >= k &&
+            free_static.back() - free_static[free_static.size() - k] <= options_.static_past_spread_m) {
+          length = std::max(length, UpperQuartile(free_static));
+        }
+      }
+      return length;
     };
     double longest = 0.0;
     for (const Mode* m : taken_modes) {

@@ -414,6 +414,22 @@ struct MapperOptions {
   // between them (random-12's r2 with pose noise: 0.94 m of 1.0).
   double length_group_window_m = 0.06;
   double length_group_fraction = 0.2;
+  // An angle whose far cells never turned transient (a leaf swung into
+  // cells no beam had crossed before: its hits there went into the grid) has
+  // dynamic views that all stop short, and static ones that go on. When at
+  // least min_length_observations static views that end in free space reach
+  // more than static_past_dynamic_m past the upper quartile of its dynamic
+  // views' far ends, its length is at least the upper quartile of its
+  // static views that end in free space (0: off). random-466's r5 (1.0 m): dynamic views end at
+  // 0.70 m, 5-11 static ones at 0.97-1.04, and its length came out 0.13-0.24
+  // m short in 14 of 16 runs turned 0/10/30/45 deg with and without noise.
+  double static_past_dynamic_m = 0.1;
+  // ... when the min_length_observations longest of those static views lie
+  // within this of each other: a few stray long views, running on into
+  // other structure, do not lengthen the leaf (random-420's r2 turned 45
+  // deg, draw 2: 0.76-1.21 m, which made it 0.31 m long). random-466's r5
+  // turned 45 deg, draw 3: 0.97-1.07 m.
+  double static_past_spread_m = 0.15;
   // An open angle's length is read only from its views that end in free
   // space (most cells 0.1-0.3 m past the far end seen free; dynamic views
   // always count): a leaf half hidden behind its frame, or cut off by the

@@ -691,12 +691,47 @@ TEST(DoorMapperTest, ALeafHalfHiddenInMostViewsIsAsLongAsItsLongestGroupOfViews)
   EXPECT_LE(WorstError(w.eval, &DoorRow::length_error_m), 0.05);
   // (With the hidden rest of leaves read as leaf views, the quartile is
   // 0.040 m off, and so it is with pieces of wall as wall edges through the
-  // hinge: the rule is checked with both off.)
+  // hinge: the rule is checked with both off; and its long views are
+  // static ones past the dynamic ones, which static_past_dynamic_m reads
+  // too: off as well.)
   MapperOptions quartile = WithPoseNoise();
   quartile.length_group_fraction = 0.0;
+  quartile.static_past_dynamic_m = 0.0;
   quartile.hidden_leaf_rest = false;
   quartile.wall_pieces_as_wall_edges = false;
   EXPECT_GT(WorstError(MapRandomWorld(12, quartile).eval, &DoorRow::length_error_m), 0.05);
+}
+
+TEST(DoorMapperTest, ALeafWhoseDynamicViewsStopShortIsAsLongAsItsStaticViewsPastThem) {
+  // random-466's r5 (1.0 m) swings from 1.02 to 0.42 rad open as the robot
+  // turns at the route's end. At 0.42 rad its last 0.3 m fell in cells that
+  // no beam had crossed before, which never turned transient: its dynamic
+  // views end at 0.70 m, a few of its static views (the grid's polygon
+  // edges) at 0.97-1.04, and the upper quartile of all fell among the
+  // dynamic ones (0.2 m short).
+  const MappedWorld w = MapRandomWorld(466);
+  ExpectFoundWithinFiveCentimetres(w.eval, "r5");
+  ExpectEveryTarget(w.eval);
+  // Turned 10 deg with pose noise (draw 3): 5 long static views of 53, too
+  // few for the group rule.
+  MapperOptions draw3 = WithPoseNoise();
+  draw3.seed = 3;
+  ExpectFoundWithinFiveCentimetres(MapRandomWorld(466, draw3, 10).eval, "r5");
+  MapperOptions off;
+  off.static_past_dynamic_m = 0.0;
+  EXPECT_GT(RowOf(MapRandomWorld(466, off).eval, "r5").length_error_m, 0.15);
+  MapperOptions off3 = draw3;
+  off3.static_past_dynamic_m = 0.0;
+  EXPECT_GT(RowOf(MapRandomWorld(466, off3, 10).eval, "r5").length_error_m, 0.15);
+  // Not a few stray long views: random-420's r2 turned 45 deg with draw 2
+  // has 6 static views past its dynamic ones, at 0.76-1.21 m, which made it
+  // 0.31 m too long (it is 5.4 cm off with them left out).
+  MapperOptions draw2 = WithPoseNoise();
+  draw2.seed = 2;
+  EXPECT_LT(RowOf(MapRandomWorld(420, draw2, 45).eval, "r2").length_error_m, 0.06);
+  MapperOptions any_spread = draw2;
+  any_spread.static_past_spread_m = 1.0;
+  EXPECT_GT(RowOf(MapRandomWorld(420, any_spread, 45).eval, "r2").length_error_m, 0.25);
 }
 
 TEST(DoorMapperTest, ADoorSeenClosedFromAfarAndThenOpenIsFoundFromItsFreedCells) {
