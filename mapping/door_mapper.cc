@@ -1261,7 +1261,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
           if (a->far_m >= 0) far.push_back(a->far_m);
         }
         std::sort(far.begin(), far.end());
-        const double length = std::clamp(far.empty() ? options_.leaf_min_m : far[far.size() * 3 / 4],
+        const double length = std::clamp(far.empty() ? options_.leaf_min_m : UpperQuartile(far),
                                          options_.leaf_min_m, options_.leaf_max_m);
         // The best closed score at the set's extremes or beyond them.
         auto closed_fit = [&](const std::vector<const Mode*>& set) {

@@ -420,9 +420,10 @@ struct MapperOptions {
   // least min_length_observations static views that end in free space reach
   // more than static_past_dynamic_m past the upper quartile of its dynamic
   // views' far ends, its length is at least the upper quartile of its
-  // static views that end in free space (0: off). random-466's r5 (1.0 m): dynamic views end at
-  // 0.70 m, 5-11 static ones at 0.97-1.04, and its length came out 0.13-0.24
-  // m short in 14 of 16 runs turned 0/10/30/45 deg with and without noise.
+  // static views that end in free space (0: off). random-466's r5 (1.0 m),
+  // unturned without noise: dynamic views end at 0.70 m, 12 static ones at
+  // 0.84-1.00, and its length came out 0.10-0.24 m short in 14 of 16 runs
+  // turned 0/10/30/45 deg with and without noise.
   double static_past_dynamic_m = 0.1;
   // ... when the min_length_observations longest of those static views lie
   // within this of each other: a few stray long views, running on into

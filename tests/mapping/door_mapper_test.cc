@@ -706,9 +706,9 @@ TEST(DoorMapperTest, ALeafWhoseDynamicViewsStopShortIsAsLongAsItsStaticViewsPast
   // random-466's r5 (1.0 m) swings from 1.02 to 0.42 rad open as the robot
   // turns at the route's end. At 0.42 rad its last 0.3 m fell in cells that
   // no beam had crossed before, which never turned transient: its dynamic
-  // views end at 0.70 m, a few of its static views (the grid's polygon
-  // edges) at 0.97-1.04, and the upper quartile of all fell among the
-  // dynamic ones (0.2 m short).
+  // views end at 0.70 m, its 12 static views (the grid's polygon edges)
+  // at 0.84-1.00, and the upper quartile of all fell among the dynamic ones
+  // (0.2 m short).
   const MappedWorld w = MapRandomWorld(466);
   ExpectFoundWithinFiveCentimetres(w.eval, "r5");
   ExpectEveryTarget(w.eval);
