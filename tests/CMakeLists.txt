@@ -36,9 +36,12 @@ doornav_test(mqtt_test SOURCES server/mqtt_test.cc LIBS doornav_server)
 
 # The browser test (tests/web): Debian chromium driven by npm playwright-core
 # against a real `doornav serve`; screenshots land in build/screenshots.
+# It waits for the live estimate to follow a moved door within 20 s; run
+# beside the mapping tests on 2 cores it missed that twice (ctest -j2), so
+# it runs alone.
 find_program(NODE node REQUIRED)
 add_test(NAME web_viewer COMMAND ${NODE} --test ${PROJECT_SOURCE_DIR}/tests/web/viewer.test.mjs)
-set_tests_properties(web_viewer PROPERTIES TIMEOUT 300
+set_tests_properties(web_viewer PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE
   ENVIRONMENT "DOORNAV_BINARY=$<TARGET_FILE:doornav>;DOORNAV_SCREENSHOT_DIR=${CMAKE_BINARY_DIR}/screenshots")
 doornav_test(mapping_test SOURCES mapping/door_mapper_test.cc LIBS doornav_mapping doornav_sim)
 # Door detection on 12 random worlds the mapper was not tuned on (every
