@@ -62,6 +62,8 @@ void LineExtractor::Emit(int first, int last, std::vector<ScanSegment>* out) con
   s.a = c + dir * dir.dot(points_[first] - c);
   s.b = c + dir * dir.dot(points_[last] - c);
   s.points = n;
+  s.first_beam = beams_[first];
+  s.last_beam = beams_[last];
   if (s.length() < options_.min_length_m) return;
   out->push_back(s);
 }

@@ -14,6 +14,7 @@ struct ScanSegment {
   Vec2 a = Vec2::Zero();
   Vec2 b = Vec2::Zero();
   int points = 0;
+  int first_beam = 0, last_beam = 0;  // the beams of its first and last points
   double length() const { return (b - a).norm(); }
 };
 

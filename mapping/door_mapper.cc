@@ -196,6 +196,7 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
   }
   const Vec2 origin = map_T_laser.translation();
   std::vector<Vec2> dynamic, returns;
+  std::vector<int> dynamic_beams;
   std::vector<int> went_low;
   const float hit = static_cast<float>(options_.hit_log_odds);
   const float miss = static_cast<float>(options_.miss_log_odds);
@@ -253,6 +254,7 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
       // A measurement in a cell once seen free: a dynamic object (Fig. 2a).
       // It does not update the grid, only the cell's dynamic log-odds.
       dynamic.push_back(e);
+      dynamic_beams.push_back(b);
       ++stats_.dynamic_points;
       if (options_.dynamic_freed) {
         float& d = dyn_log_odds_[i];
@@ -307,8 +309,14 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
       ++stats_.freed_points;
     }
   }
+  const size_t first_candidate = candidates_.size();
   FindLines(dynamic, scan_index, origin, &returns);
-  if (options_.use_scan_segments && !second_pass_) {
+  // The polygon's edges: leaf observations (the first pass's, or the only
+  // one's), and dynamic candidates where their returns are dynamic.
+  const bool keep_segments = options_.use_scan_segments && !second_pass_;
+  const bool edge_candidates = options_.dynamic_edge_min_fraction > 0 &&
+                               static_cast<int>(dynamic_beams.size()) >= options_.dynamic_edge_min_returns;
+  if (keep_segments || edge_candidates) {
     std::vector<ScanSegment> segs;
     extractor_.Extract(scan, &segs);
     for (const ScanSegment& sg : segs) {
@@ -318,8 +326,13 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
       if (len <= options_.leaf_max_m) {
         c.free_past_a = SeenFreePast(c.b, c.a, scan_index);
         c.free_past_b = SeenFreePast(c.a, c.b, scan_index);
+        if (edge_candidates && IsDynamicEdge(sg, c, dynamic_beams, first_candidate)) {
+          candidates_.push_back(c);
+          candidates_.back().dynamic_edge = true;
+          ++stats_.leaf_candidates;
+        }
       }
-      (len > options_.leaf_max_m ? wall_segments_ : scan_segments_).push_back(c);
+      if (keep_segments) (len > options_.leaf_max_m ? wall_segments_ : scan_segments_).push_back(c);
     }
   }
   LineFreedSet(scan_index, origin);
@@ -485,6 +498,37 @@ void DoorMapper::MapAll(const std::vector<LogRecord>& log, const std::function<v
       if (progress && (done % 100 == 0 || done == passes * n)) progress(done, passes * n);
     }
   }
+}
+
+bool DoorMapper::IsDynamicEdge(const ScanSegment& edge, const LeafCandidate& c,
+                               const std::vector<int>& dynamic_beams, size_t first_candidate) const {
+  const auto first = std::lower_bound(dynamic_beams.begin(), dynamic_beams.end(), edge.first_beam);
+  const auto last = std::upper_bound(first, dynamic_beams.end(), edge.last_beam);
+  const int dynamic = static_cast<int>(last - first);
+  if (dynamic < options_.dynamic_edge_min_returns || dynamic < options_.dynamic_edge_min_fraction * edge.points) {
+    return false;
+  }
+  // Its end returns dynamic too: an edge that runs on over a static surface
+  // (a wall's face beside a closed leaf) is no board of its own. And the
+  // beams just past its ends not dynamic: an edge of a larger dynamic
+  // object (a box's side: Eq. 2 rejects the whole as no line) is no board
+  // of its own either.
+  if (*first != edge.first_beam || *(last - 1) != edge.last_beam) return false;
+  if (first != dynamic_beams.begin() && *(first - 1) == edge.first_beam - 1) return false;
+  if (last != dynamic_beams.end() && *last == edge.last_beam + 1) return false;
+  // One of the scan's dynamic lines on it already: the same board.
+  const Vec2 u = (c.b - c.a).normalized();
+  for (size_t k = first_candidate; k < candidates_.size(); ++k) {
+    const LeafCandidate& d = candidates_[k];
+    const Vec2 mid = 0.5 * (d.a + d.b);
+    const double t = (mid - c.a).dot(u);
+    if (std::abs(Cross(u, (d.b - d.a).normalized())) < std::sin(options_.max_line_angle_rad) &&
+        std::abs(Cross(u, mid - c.a)) < options_.extend_line_distance_m + options_.leaf_thickness_m &&
+        t > 0 && t < (c.b - c.a).norm()) {
+      return false;
+    }
+  }
+  return true;
 }
 
 LeafCandidate DoorMapper::Observed(const Vec2& a, const Vec2& b, int scan, const Vec2& origin) const {
@@ -793,6 +837,7 @@ struct AtHinge {
   bool ends_in_free = true;  // free cells past its far end (a polygon edge: EndsInFree)
   bool seen_to_end = true;   // and seen free in its own scan (DoorMapper::EndsInView)
   bool ends_on_wall = false;  // a dynamic view whose far end lies on the wall (DoorMapper::EndsOnWall)
+  bool dynamic_edge = false;  // a dynamic view from a polygon edge (MapperOptions::dynamic_edge_min_fraction)
 };
 
 // Observations at one hinge whose headings lie close together: one angle.
@@ -802,6 +847,7 @@ struct Mode {
   double heading = 0.0;
   int dynamic = 0;
   int free_held_free = 0;
+  int dynamic_edges = 0;  // of the dynamic views, polygon edges (not lines of Eq. 2)
   int leaf_views = 0;  // members that are leaf lines (not wall edges through the hinge)
   int free_ended = 0;  // leaf views that end in free space
   int seen_to_end = 0;  // of them, seen free there in their own scan
@@ -1101,7 +1147,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
         at.push_back({std::atan2(far.y() - centre.y(), far.x() - centre.x()), (far - centre).norm(), obs[k].scan, dynamic,
                       static_cast<int>(k), dynamic && obs[k].freed, dynamic && obs[k].free_held_free,
                       dynamic || EndsInFree(near_end, far), EndsInView(obs[k], dynamic, near_end, far),
-                      dynamic && EndsOnWall(near_end, far)});
+                      dynamic && EndsOnWall(near_end, far), dynamic && obs[k].dynamic_edge});
       }
       // Wall edges through the hinge: the wall on either side of it, as an
       // angle of the leaf when the edge runs on for a leaf's length (a closed
@@ -1135,6 +1181,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
           sn += std::sin(a->heading);
           m.dynamic += a->dynamic;
           m.free_held_free += a->free_held_free;
+          m.dynamic_edges += a->dynamic_edge;
           m.leaf_views += a->far_m >= 0;
           m.free_ended += a->far_m >= 0 && a->ends_in_free;
           m.seen_to_end += a->far_m >= 0 && a->seen_to_end;
@@ -1206,7 +1253,9 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       const bool swung = !swing.members.empty();
       const bool few_dynamic =
           modes.front().dynamic < options_.min_dynamic_observations && modes.front().free_held_free == 0;
-      if (few_dynamic && !swung && modes.front().dynamic < options_.min_dynamic_observations_after_long) return false;
+      // (Dynamic polygon edges do not count for that: MapperOptions::dynamic_edge_min_fraction.)
+      const int lined = modes.front().dynamic - modes.front().dynamic_edges;
+      if (few_dynamic && !swung && lined < options_.min_dynamic_observations_after_long) return false;
       ref = modes.front().heading;
       taken_modes.clear();
       // Seen together: in more than max_shared_scans of the rarer one's scans.

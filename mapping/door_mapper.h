@@ -332,6 +332,33 @@ struct MapperOptions {
   // the robot had never seen gives no dynamic points at its new angle. Every
   // door still needs a dynamic candidate at one of its angles.
   bool use_scan_segments = true;
+  // Beyond the paper: a scan's leaf-length polygon edge whose returns are
+  // mostly dynamic is a dynamic candidate of that scan, unless one of its
+  // dynamic lines already runs there. Seen at a grazing angle, a leaf's
+  // returns lie farther apart than cluster_eps_m, and Eq. (1) breaks them
+  // into clusters too small to line, while the polygon's adaptive
+  // breakpoints keep them one edge: random-475's r2 turned 10 deg stood at
+  // its first angle in 10 scans seen 14 deg off its face from 2 m (5-10
+  // dynamic returns, 8 cm apart, per scan) and had no dynamic line.
+  // Mostly dynamic: at least dynamic_edge_min_fraction of its returns, at
+  // least dynamic_edge_min_returns of them (as Eq. 1 asks of a cluster,
+  // min_cluster_points), its two end returns among them, and the beams
+  // just past its ends not dynamic: a side of a larger dynamic object is no
+  // board (three sides of a box-like object, 0.75-0.97 m, all dynamic,
+  // around scan 800 of the Intel log, which Eq. 2 rejects as a whole, gave
+  // a door at a corner edge by edge). (With pose noise, random-212's r1
+  // gave 4-5-return edges over 0.5-0.8 m whose headings strayed by 0.1
+  // rad, and their crossing hinged a false door 0.24 m along its leaf (the
+  // floor of 6 returns removed it; the test past the ends does too);
+  // random-308's closed leaf, joined in one edge with the wall's static
+  // face beside it, hinged one at that wall.) Such views count as dynamic
+  // views of their angle, but not for the exception of
+  // min_dynamic_observations_after_long (below): two people side by side
+  // in random-317's corridor gave returns within 3 cm of one 0.53 m chord
+  // in two scans, a false door with the corridor's wall as the other
+  // angle. 0 turns it off.
+  double dynamic_edge_min_fraction = 0.5;
+  int dynamic_edge_min_returns = 6;
   // A leaf-long polygon edge at a hinge is a piece of wall when the wall
   // runs on past its far end (occupied cells 0.1-0.3 m on, along the edge's
   // own line). A leaf half hidden behind its frame is seen short of its free
@@ -555,6 +582,8 @@ struct LeafCandidate {
   // cells of its ends was free before the leaf stood there (its hits were
   // dynamic), held it for a while and was free again after.
   bool free_held_free = false;
+  // A polygon edge whose returns were dynamic (MapperOptions::dynamic_edge_min_fraction).
+  bool dynamic_edge = false;
   // A polygon edge or a scan's dynamic line: the cells 0.1-0.3 m past each
   // end (mostly) crossed by its own scan's beams (DoorMapper::SeenFreePast;
   // a line of the freed set has no scan of its own: true).
@@ -633,6 +662,12 @@ class DoorMapper {
   bool ExtendAlong(const std::vector<Vec2>& returns, const Vec2& centroid, const Vec2& u, double* s_lo,
                    double* s_hi) const;
   LeafCandidate Observed(const Vec2& a, const Vec2& b, int scan, const Vec2& origin) const;
+  // Whether a leaf-length polygon edge of this scan is a dynamic candidate
+  // (MapperOptions::dynamic_edge_min_fraction): dynamic_beams, sorted, are
+  // the scan's beams whose returns were dynamic; this scan's dynamic lines
+  // are candidates_ from first_candidate on.
+  bool IsDynamicEdge(const ScanSegment& edge, const LeafCandidate& c, const std::vector<int>& dynamic_beams,
+                     size_t first_candidate) const;
   // The finished grid's layer alone: a hit (delta > 0) adds
   // grid_hit_log_odds, a miss delta (MapperOptions::grid_hit_log_odds).
   void UpdateFinishedLayer(int index, float delta);

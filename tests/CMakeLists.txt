@@ -22,6 +22,7 @@ doornav_test(core_test
   SOURCES core/pose2_test.cc core/geometry_test.cc core/laser_scan_test.cc
           core/occupancy_grid_test.cc core/door_test.cc core/ros_map_test.cc
           core/scenario_test.cc core/run_log_test.cc core/carmen_log_test.cc
+          core/line_extraction_test.cc
   LIBS doornav_core doornav_opencv ZLIB::ZLIB)
 doornav_test(cli_test SOURCES app/cli_test.cc app/experiment_test.cc app/fault_test.cc LIBS doornav_core)
 doornav_test(sim_test SOURCES sim/laser_sim_test.cc sim/simulator_test.cc

@@ -734,6 +734,49 @@ TEST(DoorMapperTest, ALeafWhoseDynamicViewsStopShortIsAsLongAsItsStaticViewsPast
   EXPECT_GT(RowOf(MapRandomWorld(420, any_spread, 45).eval, "r2").length_error_m, 0.25);
 }
 
+TEST(DoorMapperTest, ALeafSeenAtAGrazingAngleIsADynamicCandidateFromItsPolygonEdge) {
+  // random-475's r2 turned 10 deg stands at its first angle for 10 scans
+  // seen 14 deg off its face from 2 m: its 5-10 dynamic returns per scan lie
+  // about 8 cm apart, farther than cluster_eps_m, and Eq. (1) lines none of
+  // them. The scan's polygon keeps them one edge (adaptive breakpoints),
+  // mostly dynamic: a dynamic candidate. At its second angle it is seen in
+  // static views only.
+  const MappedWorld w = MapRandomWorld(475, {}, 10);
+  ExpectFoundWithinFiveCentimetres(w.eval, "r2");
+  ExpectEveryTarget(w.eval);
+  MapperOptions off;
+  off.dynamic_edge_min_fraction = 0.0;
+  const MappedWorld lost = MapRandomWorld(475, off, 10);
+  EXPECT_EQ(lost.eval.missed, 1);
+  EXPECT_TRUE(RowOf(lost.eval, "r2").found.empty());
+  EXPECT_GT(lost.eval.spurious_occupied_fraction, 0.01);  // its leaf at the second angle stays a wall
+}
+
+TEST(DoorMapperTest, ADynamicPolygonEdgeIsNoLeafWhenItRunsOnOverAWallOrPeopleMakeIt) {
+  // Without the end-return test, random-308's closed leaf with the wall
+  // face beside it (its returns 0.8-1.0 dynamic, the wall's end static)
+  // hinged a false door at the wall 1.4 m on; without counting such edges
+  // out of the two-dynamic-lines exception, two people side by side in
+  // random-317's corridor (15 returns within 3 cm of a 0.53 m chord, in two
+  // scans) made a false door with the corridor's wall. Both were found on
+  // seeds 1-400 run with the rule's first form.
+  for (const int seed : {308, 317}) {
+    const MappedWorld w = MapRandomWorld(seed);
+    EXPECT_EQ(w.eval.false_doors, 0) << seed;
+    EXPECT_EQ(w.eval.missed, 0) << seed;
+  }
+  // Sparse edges: with pose noise (draw 1), random-212's r1, which moves
+  // 0.25 rad (not detectable), gave 4-5-return edges over 0.5-0.8 m whose
+  // headings strayed by 0.1 rad; their crossing hinged a false door 0.24 m
+  // along its leaf. The floor of 6 returns removed it, and so does the test
+  // of the beams past an edge's ends (added for the Intel log, below) with
+  // the floor at 4.
+  MapperOptions noisy = WithPoseNoise();
+  EXPECT_EQ(MapRandomWorld(212, noisy).eval.false_doors, 0);
+  noisy.dynamic_edge_min_returns = 4;
+  EXPECT_EQ(MapRandomWorld(212, noisy).eval.false_doors, 0);
+}
+
 TEST(DoorMapperTest, ADoorSeenClosedFromAfarAndThenOpenIsFoundFromItsFreedCells) {
   // random-59's r2 stands closed in a doorway the first pass saw free, so in
   // the second pass its returns are dynamic from the first scan and its
@@ -1249,6 +1292,25 @@ TEST(DoorMapperTest, MappingRunFindsADoorThatMovedInViewAndNoFalseDoors) {
   }
   EXPECT_EQ(matched, 1);
   EXPECT_EQ(false_doors, 0);
+}
+
+TEST(DoorMapperTest, TheSidesOfAMovedBoxInTheIntelLogAreNoLeaves) {
+  // Around scan 800 of the Intel lab's log something box-like moved (its
+  // cells were free in the first pass): its sides, 0.7-0.95 m, are polygon
+  // edges of dynamic returns meeting at corners. As a whole the object is
+  // no line (Eq. 2) and gives no dynamic line; taken edge by edge, before
+  // the test that the beams past an edge's ends are not dynamic, it made a
+  // door hinged at its corner (2 doors instead of 1). FR079 got two more
+  // doors the same way (14 instead of 12), gone with the test too.
+  const std::string log = std::string(DOORNAV_SHARED_DATA_DIR) + "/carmen_corrected_ple/intel-corrected.log.gz";
+  if (!std::filesystem::exists(log)) GTEST_SKIP() << "shared data not present";
+  const std::string out = ::testing::TempDir() + "doornav_intel/m";
+  const auto r = RunDoornav("map " + log + " --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const DoorMap dm = LoadDoorMap(out + ".doors.json");
+  ASSERT_EQ(dm.doors.size(), 1u);
+  EXPECT_NEAR(dm.doors[0].hinge.x(), 13.32, 0.05);
+  EXPECT_NEAR(dm.doors[0].hinge.y(), -4.59, 0.05);
 }
 
 TEST(DoorMapperTest, TheRealFr079LogMapsWithItsWalls) {
