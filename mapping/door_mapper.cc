@@ -322,17 +322,21 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
     for (const ScanSegment& sg : segs) {
       const double len = sg.length();
       if (len < options_.leaf_min_m) continue;
+      const bool leaf_long = len <= options_.leaf_max_m;
+      if (!keep_segments && !leaf_long) continue;  // (only leaves become candidates)
       LeafCandidate c = Observed(map_T_laser * sg.a, map_T_laser * sg.b, scan_index, origin);
-      if (len <= options_.leaf_max_m) {
+      const bool dynamic_edge =
+          edge_candidates && leaf_long && IsDynamicEdge(sg, c, dynamic_beams, first_candidate);
+      if (leaf_long && (keep_segments || dynamic_edge)) {
         c.free_past_a = SeenFreePast(c.b, c.a, scan_index);
         c.free_past_b = SeenFreePast(c.a, c.b, scan_index);
-        if (edge_candidates && IsDynamicEdge(sg, c, dynamic_beams, first_candidate)) {
-          candidates_.push_back(c);
-          candidates_.back().dynamic_edge = true;
-          ++stats_.leaf_candidates;
-        }
       }
-      if (keep_segments) (len > options_.leaf_max_m ? wall_segments_ : scan_segments_).push_back(c);
+      if (dynamic_edge) {
+        candidates_.push_back(c);
+        candidates_.back().dynamic_edge = true;
+        ++stats_.leaf_candidates;
+      }
+      if (keep_segments) (leaf_long ? scan_segments_ : wall_segments_).push_back(c);
     }
   }
   LineFreedSet(scan_index, origin);
