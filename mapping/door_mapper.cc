@@ -179,6 +179,7 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
     map_T_laser.theta = NormalizeAngle(map_T_laser.theta + options_.pose_noise_theta_rad * n(rng_));
   }
   const int scan_index = stats_.scans++;
+  hit_cells_begin_.resize(scan_index + 1, hit_cells_.size());
   // Registration (second pass): the pose refined against where the first
   // pass's returns piled up.
   if (second_pass_ && !reference_hits_.empty()) {
@@ -237,6 +238,7 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
     });
     if (!grid_.InBounds(c)) continue;
     const int i = grid_.Index(c);
+    hit_cells_.push_back(i);
     // The finished grid's cell, and whether it takes the return: its own
     // cell's transient flag decides, as the detector's decides for the rest.
     int j = i;
@@ -479,6 +481,8 @@ void DoorMapper::StartSecondPass() {
   std::fill(surface_hits_.begin(), surface_hits_.end(), 0);
   std::fill(crossings_.begin(), crossings_.end(), 0);
   std::fill(crossed_scan_.begin(), crossed_scan_.end(), -1);  // (scans count from 0 again)
+  hit_cells_.clear();
+  hit_cells_begin_.clear();
   std::fill(dyn_log_odds_.begin(), dyn_log_odds_.end(), 0.0f);
   std::fill(grid_log_odds_.begin(), grid_log_odds_.end(), 0.0f);
   std::fill(dyn_sum_x_.begin(), dyn_sum_x_.end(), 0.0f);
@@ -664,6 +668,25 @@ int DoorMapper::EverFreeCellsAlong(const Vec2& hinge, double heading) const {
     ever_free += grid_.InBounds(c) && (flags_[grid_.Index(c)] & kEverLow);
   }
   return ever_free;
+}
+
+int DoorMapper::ScansHeldAlong(const Vec2& hinge, double heading, const std::vector<int>& scans) const {
+  const Vec2 u(std::cos(heading), std::sin(heading));
+  std::vector<int> held;
+  for (double s = 0.15; s <= options_.leaf_min_m - 0.05 + 1e-9; s += grid_.resolution()) {
+    const CellIndex c = grid_.WorldToCell(hinge + s * u);
+    if (!grid_.InBounds(c)) continue;
+    const int i = grid_.Index(c);
+    held.push_back(static_cast<int>(std::count_if(scans.begin(), scans.end(), [&](int scan) {
+      const size_t next = static_cast<size_t>(scan) + 1;
+      const auto from = hit_cells_.begin() + hit_cells_begin_[scan];
+      const auto to = next < hit_cells_begin_.size() ? hit_cells_.begin() + hit_cells_begin_[next] : hit_cells_.end();
+      return std::find(from, to, i) != to;
+    })));
+  }
+  if (held.empty()) return 0;
+  std::nth_element(held.begin(), held.begin() + held.size() / 2, held.end());
+  return held[held.size() / 2];
 }
 
 bool DoorMapper::EndsInView(const LeafCandidate& o, bool dynamic, const Vec2& near_end, const Vec2& far_end) const {
@@ -1263,9 +1286,15 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       ref = modes.front().heading;
       taken_modes.clear();
       // Seen together: in more than max_shared_scans of the rarer one's scans.
+      // (Or a static angle whose cells held returns while a dynamic one's
+      // views were taken: MapperOptions::held_cells_min_fraction.)
       auto shares = [&](const Mode& m, const Mode& t) {
         const double rarer = static_cast<double>(std::min(m.scans.size(), t.scans.size()));
-        return SharedScans(m, t) > options_.max_shared_scans * rarer;
+        if (SharedScans(m, t) > options_.max_shared_scans * rarer) return true;
+        const double seen = static_cast<double>(t.scans.size());
+        const bool wall_seen = static_cast<int>(m.members.size()) > m.leaf_views;  // a wall edge through the hinge
+        return options_.held_cells_min_fraction > 0 && m.dynamic == 0 && (t.dynamic >= 0.5 * seen || wall_seen) &&
+               ScansHeldAlong(centre, m.heading, t.scans) >= options_.held_cells_min_fraction * seen;
       };
       // Never seen together with an angle taken so far.
       auto exclusive = [&](const Mode& m) {

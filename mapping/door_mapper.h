@@ -210,6 +210,33 @@ struct MapperOptions {
   // leaf's own angle in 4 of 40 scans: 0.1 took it and lost the leaf's other
   // angle; no door of 80 random worlds and the CARMEN logs needs more).
   double max_shared_scans = 0.05;
+  // Beyond the paper: a static angle is seen together with a dynamic one
+  // too when its cells returned hits in the scans that saw the leaf at the
+  // dynamic angle: in at least this fraction of them, counted in the median
+  // cell along it (0.15 m to leaf_min_m - 0.05 m out), when the dynamic
+  // angle's views are at least half dynamic or the static angle was seen as
+  // a wall edge through the hinge. A leaf is not at its other angle while it
+  // stands at one; a wall behind its hinge is. random-435's r5 turned 10 deg
+  // stood open in scans 0-28 (all views dynamic) and then closed flush, seen
+  // as wall edges from scan 442 on; the wall behind its hinge, seen as edges
+  // only in scans 446-519, ranked first (its cells once free more often) and
+  // was taken for the closed leaf (3.14 rad off, the leaf left in the grid,
+  // 2.6 % spurious), though its cells returned hits in 25 of the 28 open
+  // scans. random-470's r6 turned 30 deg, never closed and seen at one
+  // angle in 85 scans, 9 of them dynamic, had the wall behind its hinge (3
+  // leaf views, wall edges in the rest of its 11 scans) taken for its
+  // closed leaf, the hinge 10 cm off; the wall's cells held 60 of the 85
+  // scans. Half, and the views half dynamic or a wall edge, not
+  // max_shared_scans: at 5 %
+  // FR079 lost 4 of its 12 doors (static angles of 3-6 views held 4 of 12,
+  // 5 of 25 and 7 of 137 scans of a door's dynamic angle, one 47 of 54
+  // scans of an angle with 3 dynamic views). A first form counted the scans
+  // between the cell's first and last return: FR079 kept 4 doors, as a door
+  // closes, opens and closes again over a long log. Counting returns in
+  // the 8 cells around each cell too set right random-435's r5 turned 45
+  // deg with draw 1 (its median cell held 5 of the 30 scans, the returns
+  // marking the cells beside it), but FR079 kept 10 doors. 0: off.
+  double held_cells_min_fraction = 0.5;
   // Angles are taken in order (the most dynamic, then the most often seen),
   // each when never seen together with one already taken. "Most often seen"
   // counts leaf views first and wall edges through the hinge only after
@@ -704,6 +731,9 @@ class DoorMapper {
   // Cells once seen free (kEverLow) on the line from hinge at heading,
   // 0.15 m to leaf_min_m - 0.05 m out.
   int EverFreeCellsAlong(const Vec2& hinge, double heading) const;
+  // Over the same cells, the median of how many of scans (sorted) had a
+  // return in the cell (MapperOptions::held_cells_min_fraction).
+  int ScansHeldAlong(const Vec2& hinge, double heading, const std::vector<int>& scans) const;
   // Whether an occupied cell lies within MapperOptions::wall_search_cells of p.
   bool NearOccupied(const Vec2& p) const;
   bool LiesOnWall(const LeafCandidate& c) const;
@@ -727,6 +757,10 @@ class DoorMapper {
   // (MapperOptions::min_surfaceless_hits).
   std::vector<uint16_t> surface_hits_;
   std::vector<Vec2> ends_;  // AddScan's scratch: the scan's end points, by beam
+  // Each scan's returns by the cell they marked, static or dynamic: scan k's
+  // from hit_cells_begin_[k] to the next scan's (ScansHeldAlong reads them).
+  std::vector<int> hit_cells_;
+  std::vector<size_t> hit_cells_begin_;
   std::vector<uint32_t> crossings_;     // beams that crossed the cell (misses)
   std::vector<int> crossed_scan_;       // the last scan one did (-1: none)
   // The same for the dynamic measurements in transient cells: their own

@@ -310,6 +310,7 @@ TEST(DoorMapperTest, APieceOfWallAtTheHingeIsNotALeafAngle) {
   lenient.hidden_leaf_rest = false;
   lenient.swap_by_closed_score = false;
   lenient.wall_pieces_as_wall_edges = false;
+  lenient.held_cells_min_fraction = 0;  // (the held-cells rule sets this right too)
   EXPECT_GT(WorstError(MapRandomWorld(78, lenient).eval, &DoorRow::hinge_error_m), 0.05);
 }
 
@@ -349,6 +350,7 @@ TEST(DoorMapperTest, OfTwoAnglesSeenTogetherTheOneThatLinesUpTheDoorIsTheLeaf) {
   MapperOptions first_stays;
   first_stays.swap_by_closed_score = false;
   first_stays.wall_pieces_as_wall_edges = false;
+  first_stays.held_cells_min_fraction = 0;  // (the held-cells rule sets this right too)
   EXPECT_GT(WorstError(MapRandomWorld(191, first_stays).eval, &DoorRow::hinge_error_m), 0.05);
 }
 
@@ -368,6 +370,7 @@ TEST(DoorMapperTest, AnAngleTheDoorLinesUpWorseWithIsLeftOut) {
   ExpectEveryTarget(w.eval);
   MapperOptions kept;
   kept.drop_by_closed_score = false;
+  kept.held_cells_min_fraction = 0;  // (the held-cells rule sets this right too)
   const DoorRow without = RowOf(MapRandomWorld(429, kept, 30).eval, "r5");
   EXPECT_GT(without.length_error_m, 0.1);
   EXPECT_GT(without.closed_heading_error_rad, 0.5);
@@ -434,6 +437,7 @@ TEST(DoorMapperTest, OfTheWallsOnEitherSideOfTheHingeTheLeafsIsTheOneOnceSeenFre
   MapperOptions by_views = noisy;
   by_views.rank_ever_free_first = false;
   by_views.wall_pieces_as_wall_edges = false;
+  by_views.held_cells_min_fraction = 0;  // (the held-cells rule sets this right too)
   const MappedWorld w = MapRandomWorld(222, noisy);
   EXPECT_LT(RowOf(w.eval, "r3").closed_heading_error_rad, 0.1);
   ExpectEveryTarget(w.eval);
@@ -452,6 +456,7 @@ TEST(DoorMapperTest, AWallOnceSeenFreeInAFewCellsIsNoDoorwayBesideOneSeenFreeInM
   ExpectEveryTarget(w.eval);
   MapperOptions any_count = WithPoseNoise();
   any_count.ever_free_fraction = 0.0;
+  any_count.held_cells_min_fraction = 0;  // (the held-cells rule sets this right too)
   const MappedWorld wrong = MapRandomWorld(435, any_count, 30);
   EXPECT_GT(RowOf(wrong.eval, "r5").closed_heading_error_rad, 3.0);
   EXPECT_GT(wrong.eval.spurious_occupied_fraction, 0.02);  // the leaf left in
@@ -488,6 +493,7 @@ TEST(DoorMapperTest, AnAngleWithDynamicViewsMayTakeTheWallBehindTheHingesPlace) 
   ExpectEveryTarget(w.eval);
   MapperOptions static_only = WithPoseNoise();
   static_only.swap_dynamic_by_closed_score = false;
+  static_only.held_cells_min_fraction = 0;  // (the held-cells rule sets this right too)
   EXPECT_GT(RowOf(MapRandomWorld(428, static_only, 45).eval, "r3").closed_heading_error_rad, 3.0);
 }
 
@@ -752,6 +758,37 @@ TEST(DoorMapperTest, ALeafSeenAtAGrazingAngleIsADynamicCandidateFromItsPolygonEd
   EXPECT_GT(lost.eval.spurious_occupied_fraction, 0.01);  // its leaf at the second angle stays a wall
 }
 
+TEST(DoorMapperTest, TheWallBehindAHingeHeldItsCellsWhileTheLeafStoodOpen) {
+  // random-435's r5 turned 10 deg stands open in scans 0-28, then closes
+  // flush with its wall, seen as wall edges from scan 442 on. The wall
+  // behind its hinge is seen as edges only in scans 446-519, so by the
+  // polygon's scans the two wall angles are both apart from the open leaf;
+  // the wall's cells were once free more often and it was taken for the
+  // closed leaf (3.14 rad off, the leaf left in the grid). Its cells
+  // returned hits in 25 of the 28 scans that saw the leaf open.
+  const MappedWorld w = MapRandomWorld(435, {}, 10);
+  ExpectEveryTarget(w.eval);
+  EXPECT_LT(RowOf(w.eval, "r5").closed_heading_error_rad, 0.05);
+  MapperOptions edges_only;
+  edges_only.held_cells_min_fraction = 0;
+  const MappedWorld flipped = MapRandomWorld(435, edges_only, 10);
+  EXPECT_GT(RowOf(flipped.eval, "r5").closed_heading_error_rad, 3.0);
+  EXPECT_GT(flipped.eval.spurious_occupied_fraction, 0.02);
+}
+
+TEST(DoorMapperTest, AWallSeenAsAnEdgeThroughAHingeHeldItsCellsWhileTheLeafStoodThere) {
+  // random-470's r6 turned 30 deg never closes: seen at one angle in 85
+  // scans, only 9 of its views dynamic. The wall behind its hinge, seen as
+  // wall edges through it, was taken for the closed leaf and hinged a door
+  // 10 cm off; its cells returned hits in 60 of the leaf's 85 scans.
+  const MappedWorld w = MapRandomWorld(470, {}, 30);
+  ExpectEveryTarget(w.eval);
+  MapperOptions edges_only;
+  edges_only.held_cells_min_fraction = 0;
+  const MappedWorld off = MapRandomWorld(470, edges_only, 30);
+  EXPECT_GT(RowOf(off.eval, "r6").hinge_error_m, 0.08);
+}
+
 TEST(DoorMapperTest, ADynamicPolygonEdgeIsNoLeafWhenItRunsOnOverAWallOrPeopleMakeIt) {
   // Without the end-return test, random-308's closed leaf with the wall
   // face beside it (its returns 0.8-1.0 dynamic, the wall's end static)
@@ -805,6 +842,7 @@ TEST(DoorMapperTest, APersonsTrackInTheFreedSetIsNoLeaf) {
   EXPECT_EQ(w.eval.false_doors, 0);
   MapperOptions brief = WithPoseNoiseCoarselyRegistered();
   brief.freed_min_held_scans = 0;
+  brief.held_cells_min_fraction = 0;  // (the held-cells rule sets this right too)
   EXPECT_EQ(MapRandomWorld(39, brief).eval.false_doors, 1);
 }
 
@@ -1326,6 +1364,11 @@ TEST(DoorMapperTest, TheRealFr079LogMapsWithItsWalls) {
   long occupied = 0;
   for (int i = 0; i < map.grid.width() * map.grid.height(); ++i) occupied += map.grid.State(i) == CellState::kOccupied;
   EXPECT_GT(occupied, 6000);
+  // Its doors close, open and close again over the log: a door's closed
+  // cells are not hit while it stands open, so the static angles stay its
+  // own (MapperOptions::held_cells_min_fraction; at 5 % of the scans and
+  // with any dynamic angle, 4 of them were lost).
+  EXPECT_EQ(LoadDoorMap(out + ".doors.json").doors.size(), 12u);
 }
 
 TEST(DoorMapperTest, MapCommandWritesLoadableFilesAndAReport) {
