@@ -660,23 +660,24 @@ bool DoorMapper::EndsInFree(const Vec2& near_end, const Vec2& far_end) const {
                        [&](const Vec2& p) { return grid_.StateAt(p) == CellState::kFree; });
 }
 
-int DoorMapper::EverFreeCellsAlong(const Vec2& hinge, double heading) const {
+std::vector<int> DoorMapper::CellsAlong(const Vec2& hinge, double heading) const {
   const Vec2 u(std::cos(heading), std::sin(heading));
-  int ever_free = 0;
+  std::vector<int> cells;
   for (double s = 0.15; s <= options_.leaf_min_m - 0.05 + 1e-9; s += grid_.resolution()) {
     const CellIndex c = grid_.WorldToCell(hinge + s * u);
-    ever_free += grid_.InBounds(c) && (flags_[grid_.Index(c)] & kEverLow);
+    if (grid_.InBounds(c)) cells.push_back(grid_.Index(c));
   }
-  return ever_free;
+  return cells;
+}
+
+int DoorMapper::EverFreeCellsAlong(const Vec2& hinge, double heading) const {
+  const std::vector<int> cells = CellsAlong(hinge, heading);
+  return static_cast<int>(std::count_if(cells.begin(), cells.end(), [&](int i) { return flags_[i] & kEverLow; }));
 }
 
 int DoorMapper::ScansHeldAlong(const Vec2& hinge, double heading, const std::vector<int>& scans) const {
-  const Vec2 u(std::cos(heading), std::sin(heading));
   std::vector<int> held;
-  for (double s = 0.15; s <= options_.leaf_min_m - 0.05 + 1e-9; s += grid_.resolution()) {
-    const CellIndex c = grid_.WorldToCell(hinge + s * u);
-    if (!grid_.InBounds(c)) continue;
-    const int i = grid_.Index(c);
+  for (const int i : CellsAlong(hinge, heading)) {
     held.push_back(static_cast<int>(std::count_if(scans.begin(), scans.end(), [&](int scan) {
       const size_t next = static_cast<size_t>(scan) + 1;
       const auto from = hit_cells_.begin() + hit_cells_begin_[scan];

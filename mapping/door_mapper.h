@@ -227,15 +227,15 @@ struct MapperOptions {
   // leaf views, wall edges in the rest of its 11 scans) taken for its
   // closed leaf, the hinge 10 cm off; the wall's cells held 60 of the 85
   // scans. Half, and the views half dynamic or a wall edge, not
-  // max_shared_scans: at 5 %
-  // FR079 lost 4 of its 12 doors (static angles of 3-6 views held 4 of 12,
-  // 5 of 25 and 7 of 137 scans of a door's dynamic angle, one 47 of 54
-  // scans of an angle with 3 dynamic views). A first form counted the scans
-  // between the cell's first and last return: FR079 kept 4 doors, as a door
-  // closes, opens and closes again over a long log. Counting returns in
-  // the 8 cells around each cell too set right random-435's r5 turned 45
-  // deg with draw 1 (its median cell held 5 of the 30 scans, the returns
-  // marking the cells beside it), but FR079 kept 10 doors. 0: off.
+  // max_shared_scans: at 5 % FR079 lost 4 of its 12 doors (static angles
+  // of 3-6 views held 4 of 12, 5 of 25 and 7 of 137 scans of a door's
+  // dynamic angle, one 47 of 54 scans of an angle with 3 dynamic views).
+  // A first form counted the scans between the cell's first and last
+  // return: FR079 kept 4 doors, as a door closes, opens and closes again
+  // over a long log. Counting returns in the 8 cells around each cell too
+  // set right random-435's r5 turned 45 deg with draw 1 (its median cell
+  // held 5 of the 30 scans, the returns marking the cells beside it), but
+  // FR079 kept 10 doors. 0: off.
   double held_cells_min_fraction = 0.5;
   // Angles are taken in order (the most dynamic, then the most often seen),
   // each when never seen together with one already taken. "Most often seen"
@@ -728,11 +728,13 @@ class DoorMapper {
   // Whether an observation's far end is the leaf's: MapperOptions::
   // length_from_free_ends and free_past_in_own_scan.
   bool EndsInView(const LeafCandidate& o, bool dynamic, const Vec2& near_end, const Vec2& far_end) const;
-  // Cells once seen free (kEverLow) on the line from hinge at heading,
-  // 0.15 m to leaf_min_m - 0.05 m out.
+  // The grid's cells on the line from hinge at heading, 0.15 m to
+  // leaf_min_m - 0.05 m out (those in bounds).
+  std::vector<int> CellsAlong(const Vec2& hinge, double heading) const;
+  // Of those cells, how many were once seen free (kEverLow).
   int EverFreeCellsAlong(const Vec2& hinge, double heading) const;
-  // Over the same cells, the median of how many of scans (sorted) had a
-  // return in the cell (MapperOptions::held_cells_min_fraction).
+  // Over the same cells, the median of how many of scans had a return in
+  // the cell (MapperOptions::held_cells_min_fraction).
   int ScansHeldAlong(const Vec2& hinge, double heading, const std::vector<int>& scans) const;
   // Whether an occupied cell lies within MapperOptions::wall_search_cells of p.
   bool NearOccupied(const Vec2& p) const;
