@@ -823,6 +823,81 @@ double DoorMapper::FrameDistance(const Vec2& hinge, double heading, double from_
   return -1.0;  // no frame within reach
 }
 
+double DoorMapper::WallHeading(const Vec2& hinge, double heading, double length) const {
+  const double near = 0.1, window = options_.wall_fit_window_m;
+  const double reach = length + near + window + grid_.resolution();
+  const CellIndex lo = grid_.WorldToCell(hinge - Vec2(reach, reach));
+  const CellIndex hi = grid_.WorldToCell(hinge + Vec2(reach, reach));
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  auto mean = [](const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / v.size(); };
+  // Offsets across the line (o) and along it (t) of each side's cells,
+  // within `band` of `centre` across it.
+  double centre = 0.0, band = 0.15;
+  std::vector<double> t_behind, o_behind, t_past, o_past;
+  for (int iteration = 0; iteration < 4; ++iteration) {
+    const Vec2 u(std::cos(heading), std::sin(heading)), n(-u.y(), u.x());
+    t_behind.clear();
+    o_behind.clear();
+    t_past.clear();
+    o_past.clear();
+    for (int y = std::max(0, lo.y); y <= std::min(grid_.height() - 1, hi.y); ++y) {
+      for (int x = std::max(0, lo.x); x <= std::min(grid_.width() - 1, hi.x); ++x) {
+        const CellIndex c{x, y};
+        if (grid_.State(c) != CellState::kOccupied) continue;
+        const Vec2 v = grid_.CellToWorld(c) - hinge;
+        const double t = v.dot(u), o = v.dot(n);
+        if (std::abs(o - centre) > band) continue;
+        if (t <= -near && t >= -near - window) {
+          t_behind.push_back(t);
+          o_behind.push_back(o);
+        } else if (t >= length + near && t <= length + near + window) {
+          t_past.push_back(t);
+          o_past.push_back(o);
+        }
+      }
+    }
+    const size_t least = static_cast<size_t>(std::max(1, options_.wall_fit_min_cells));
+    if (t_behind.size() < least || t_past.size() < least) return std::numeric_limits<double>::quiet_NaN();
+    // The first fit is robust to a stray cell or a crossing wall; the later
+    // ones, within two cells of the wall, average a wall's rows of cells (a
+    // median jumps from row to row: 0.03 rad over a door's width).
+    const bool robust = iteration == 0;
+    const double ob = robust ? median(o_behind) : mean(o_behind), op = robust ? median(o_past) : mean(o_past);
+    const double tb = robust ? median(t_behind) : mean(t_behind), tp = robust ? median(t_past) : mean(t_past);
+    const double turn = std::atan2(op - ob, tp - tb);
+    heading = NormalizeAngle(heading + turn);
+    // Across the turned line the wall lies at its offset from the hinge.
+    centre = ob * std::cos(turn) - tb * std::sin(turn);
+    band = 2 * grid_.resolution();
+  }
+  return heading;
+}
+
+void DoorMapper::AlignClosedWithWall(const Vec2& hinge, double ref, double lo, double hi, double length,
+                                     ClosedFit* fit) const {
+  if (options_.wall_heading_max_turn_rad <= 0) return;
+  const double wall = WallHeading(hinge, fit->heading, length);
+  if (std::isnan(wall) || std::abs(AngleDiff(wall, fit->heading)) > options_.wall_heading_max_turn_rad) return;
+  const bool opens_positive = fit->opening_max > 0.0;
+  const double near_extreme = NormalizeAngle(ref + (opens_positive ? lo : hi));
+  const double span = hi - lo;
+  if (std::abs(AngleDiff(wall, near_extreme)) <= options_.wall_heading_tolerance_rad) {
+    fit->heading = near_extreme;
+    fit->opening_min = opens_positive ? 0.0 : -span;
+    fit->opening_max = opens_positive ? span : 0.0;
+    return;
+  }
+  // The observed range about the wall's heading, as it is: its near
+  // extreme may lie a little past closed (the caller clamps the door's).
+  const double near = AngleDiff(near_extreme, wall);
+  fit->heading = wall;
+  fit->opening_min = opens_positive ? near : near - span;
+  fit->opening_max = opens_positive ? near + span : near;
+}
+
 bool DoorMapper::NearOccupied(const Vec2& p) const {
   const CellIndex c = grid_.WorldToCell(p);
   const int r = options_.wall_search_cells;
@@ -1662,6 +1737,15 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       }
     }
     d.length_m = length > 0 ? std::clamp(length, options_.leaf_min_m, options_.leaf_max_m) : longest;
+    // Then the closed heading along the wall (the length's tiers above keep
+    // the fit's: which angle is closed, where its frame is), the door's range
+    // never past it; the swept one as observed.
+    ClosedFit aligned = closed_fit;
+    AlignClosedWithWall(hinge, ref, lo, hi, d.length_m, &aligned);
+    d.closed_heading_rad = aligned.heading;
+    const bool opens_positive = closed_fit.opening_max > 0.0;
+    d.opening_min_rad = opens_positive ? std::max(0.0, aligned.opening_min) : aligned.opening_min;
+    d.opening_max_rad = opens_positive ? aligned.opening_max : std::min(0.0, aligned.opening_max);
     doors.push_back(d);
     dynamic_views.push_back(0);
     for (const Mode* m : taken_modes) dynamic_views.back() += m->dynamic;
@@ -1669,8 +1753,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
       // A rare angle widens the range only on the door's opening side of
       // its closed heading and within the rotation bound (a line along the
       // wall beyond the closed leaf is not the leaf).
-      double a_min = d.opening_min_rad, a_max = d.opening_max_rad;
-      const bool opens_positive = d.opening_max_rad > 0.0;
+      double a_min = aligned.opening_min, a_max = aligned.opening_max;
       for (const double h : rare_headings) {
         const double a = AngleDiff(h, d.closed_heading_rad);
         if (opens_positive ? a < 0.0 : a > 0.0) continue;

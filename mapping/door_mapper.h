@@ -560,6 +560,26 @@ struct MapperOptions {
   // either (with the grid half a cell off the simulated walls, 81 of 160
   // doors had the wrong closed heading with the line alone, 2 with a band).
   double closed_band_m = 0.05;
+  // The closed heading chosen (an extreme, or a heading beyond the range
+  // that scores better) is then set along the wall itself: the line from the
+  // occupied cells behind the hinge to those past the free end, each side
+  // wall_fit_window_m long from 0.1 m off the hinge and the free end, at
+  // least wall_fit_min_cells on each (DoorMapper::WallHeading). The
+  // extreme stays closed when that line is within wall_heading_tolerance_rad
+  // of it (the leaf seen closed: its own lines are the better measure); a
+  // line farther than wall_heading_max_turn_rad from the chosen heading is
+  // not its wall. ClosedScore's band counts cells, and its search beyond the
+  // range starts at half min_angle_diff_rad: a leaf seen 0.0757 rad short of
+  // closed (random-418's r3, recessed, the wall face it sees 5.5 cm off its
+  // hinge) got a closed heading 0.074-0.100 rad off in all 16 runs (0, 10,
+  // 30, 45 deg, none and draws 1-3). On seeds 401-420 turned 0, 10 and 30
+  // deg (none, draw 1: 591 doors) the line's own error was at most 0.018
+  // rad; the chosen headings were off by more than 0.03 rad for 122 doors,
+  // with the wall line for 1 (0.033). 0 (max turn): off.
+  double wall_heading_tolerance_rad = 0.02;
+  double wall_heading_max_turn_rad = 0.2;
+  double wall_fit_window_m = 0.4;
+  int wall_fit_min_cells = 3;
   // Beyond the paper, in the second pass (MapAll): every pose is refined by
   // matching its scan to where the first pass's returns piled up, as a mapper
   // does whose poses carry registration error. The reference is the first
@@ -719,6 +739,18 @@ class DoorMapper {
   // never seen free (a closed leaf's frame); -1 when there is none within
   // closed_frame_search_m, or the cell at from_m was never free either.
   double FrameDistance(const Vec2& hinge, double heading, double from_m) const;
+  // The heading, from the hinge toward the free end, of the wall a leaf of
+  // `length` at about `heading` closes into (MapperOptions::
+  // wall_fit_window_m): through the occupied cells behind the hinge and past
+  // the free end within 0.15 m across the line, from the median of each
+  // side's, then three times through their means within two cells of the
+  // wall found. NaN when a side has fewer than wall_fit_min_cells.
+  double WallHeading(const Vec2& hinge, double heading, double length) const;
+  // Sets `fit`'s closed heading along the wall (WallHeading; MapperOptions::
+  // wall_heading_tolerance_rad), its range relative to it from the observed
+  // one, [ref + lo, ref + hi], never past closed.
+  void AlignClosedWithWall(const Vec2& hinge, double ref, double lo, double hi, double length,
+                           ClosedFit* fit) const;
   bool IsWallPiece(const Vec2& near_end, const Vec2& far_end) const;
   // Whether the cells just past far_end, along the line from near_end, were seen free.
   bool EndsInFree(const Vec2& near_end, const Vec2& far_end) const;

@@ -371,6 +371,7 @@ TEST(DoorMapperTest, AnAngleTheDoorLinesUpWorseWithIsLeftOut) {
   MapperOptions kept;
   kept.drop_by_closed_score = false;
   kept.held_cells_min_fraction = 0;  // (the held-cells rule sets this right too)
+  kept.wall_heading_max_turn_rad = 0;  // (and the wall's line turns it 0.48 rad back)
   const DoorRow without = RowOf(MapRandomWorld(429, kept, 30).eval, "r5");
   EXPECT_GT(without.length_error_m, 0.1);
   EXPECT_GT(without.closed_heading_error_rad, 0.5);
@@ -1083,6 +1084,32 @@ TEST(DoorMapperTest, AClosedLeafLinesUpWithTheOneFaceOfItsWallThatIsSeen) {
   EXPECT_LT(faced.closed_heading_error_rad, 0.05);
   EXPECT_GT(missed.closed_heading_error_rad, 0.15);
   EXPECT_LT(faced.hinge_error_m, 0.02);
+}
+
+TEST(DoorMapperTest, TheClosedHeadingRunsAlongTheWallTheLeafClosesInto) {
+  // random-418's r3 is never seen closed: at 0.0757 rad short of it and at
+  // 1.59. Recessed, it hangs 2 cm off its wall's room face, and the face the
+  // robot sees is 5.5 cm off its hinge. The nearer extreme was taken for
+  // closed (ClosedScore's search beyond the range starts 0.175 rad out):
+  // 0.074 rad off; r5, seen 0.115 short of closed, 0.060. The line from the
+  // wall's cells behind the hinge to those past the free end is the wall.
+  const MappedWorld w = MapRandomWorld(418);
+  EXPECT_LT(RowOf(w.eval, "r3").closed_heading_error_rad, 0.02);
+  EXPECT_LT(RowOf(w.eval, "r5").closed_heading_error_rad, 0.02);
+  EXPECT_LT(WorstError(w.eval, &DoorRow::closed_heading_error_rad), 0.03);
+  // The door's range starts at closed, never past it.
+  for (const Door& d : w.map.doors) EXPECT_TRUE(d.opening_min_rad >= 0.0 || d.opening_max_rad <= 0.0) << d.id;
+  MapperOptions scored;
+  scored.wall_heading_max_turn_rad = 0;
+  const MappedWorld off = MapRandomWorld(418, scored);
+  EXPECT_GT(RowOf(off.eval, "r3").closed_heading_error_rad, 0.07);
+  EXPECT_GT(RowOf(off.eval, "r5").closed_heading_error_rad, 0.05);
+  // Only the heading moves: the hinges and lengths are the fit's.
+  ASSERT_EQ(w.map.doors.size(), off.map.doors.size());
+  for (size_t k = 0; k < w.map.doors.size(); ++k) {
+    EXPECT_EQ(w.map.doors[k].hinge, off.map.doors[k].hinge) << k;
+    EXPECT_EQ(w.map.doors[k].length_m, off.map.doors[k].length_m) << k;
+  }
 }
 
 TEST(DoorMapperTest, TheOpenExtremeIsCutOutWiderAndNoWallCellWithIt) {
