@@ -833,6 +833,14 @@ double DoorMapper::WallHeading(const Vec2& hinge, double heading, double length)
     return v[v.size() / 2];
   };
   auto mean = [](const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / v.size(); };
+  // The occupied cells within reach, from the hinge.
+  std::vector<Vec2> occupied;
+  for (int y = std::max(0, lo.y); y <= std::min(grid_.height() - 1, hi.y); ++y) {
+    for (int x = std::max(0, lo.x); x <= std::min(grid_.width() - 1, hi.x); ++x) {
+      const CellIndex c{x, y};
+      if (grid_.State(c) == CellState::kOccupied) occupied.push_back(grid_.CellToWorld(c) - hinge);
+    }
+  }
   // Offsets across the line (o) and along it (t) of each side's cells,
   // within `band` of `centre` across it.
   double centre = 0.0, band = 0.15;
@@ -843,20 +851,15 @@ double DoorMapper::WallHeading(const Vec2& hinge, double heading, double length)
     o_behind.clear();
     t_past.clear();
     o_past.clear();
-    for (int y = std::max(0, lo.y); y <= std::min(grid_.height() - 1, hi.y); ++y) {
-      for (int x = std::max(0, lo.x); x <= std::min(grid_.width() - 1, hi.x); ++x) {
-        const CellIndex c{x, y};
-        if (grid_.State(c) != CellState::kOccupied) continue;
-        const Vec2 v = grid_.CellToWorld(c) - hinge;
-        const double t = v.dot(u), o = v.dot(n);
-        if (std::abs(o - centre) > band) continue;
-        if (t <= -near && t >= -near - window) {
-          t_behind.push_back(t);
-          o_behind.push_back(o);
-        } else if (t >= length + near && t <= length + near + window) {
-          t_past.push_back(t);
-          o_past.push_back(o);
-        }
+    for (const Vec2& v : occupied) {
+      const double t = v.dot(u), o = v.dot(n);
+      if (std::abs(o - centre) > band) continue;
+      if (t <= -near && t >= -near - window) {
+        t_behind.push_back(t);
+        o_behind.push_back(o);
+      } else if (t >= length + near && t <= length + near + window) {
+        t_past.push_back(t);
+        o_past.push_back(o);
       }
     }
     const size_t least = static_cast<size_t>(std::max(1, options_.wall_fit_min_cells));
@@ -884,16 +887,12 @@ void DoorMapper::AlignClosedWithWall(const Vec2& hinge, double ref, double lo, d
   const bool opens_positive = fit->opening_max > 0.0;
   const double near_extreme = NormalizeAngle(ref + (opens_positive ? lo : hi));
   const double span = hi - lo;
-  if (std::abs(AngleDiff(wall, near_extreme)) <= options_.wall_heading_tolerance_rad) {
-    fit->heading = near_extreme;
-    fit->opening_min = opens_positive ? 0.0 : -span;
-    fit->opening_max = opens_positive ? span : 0.0;
-    return;
-  }
-  // The observed range about the wall's heading, as it is: its near
-  // extreme may lie a little past closed (the caller clamps the door's).
-  const double near = AngleDiff(near_extreme, wall);
-  fit->heading = wall;
+  // The extreme stays closed when the wall agrees with it. The observed range
+  // about the closed heading, as it is: its near extreme may lie a little
+  // past closed (the caller clamps the door's).
+  fit->heading =
+      std::abs(AngleDiff(wall, near_extreme)) <= options_.wall_heading_tolerance_rad ? near_extreme : wall;
+  const double near = AngleDiff(near_extreme, fit->heading);
   fit->opening_min = opens_positive ? near : near - span;
   fit->opening_max = opens_positive ? near + span : near;
 }
@@ -1692,9 +1691,6 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
     // Which extreme is closed: the one that lines up with the wall (or one
     // beyond the range).
     const ClosedFit closed_fit = FitClosed(hinge, ref, lo, hi, longest);
-    d.closed_heading_rad = closed_fit.heading;
-    d.opening_min_rad = closed_fit.opening_min;
-    d.opening_max_rad = closed_fit.opening_max;
     // The length: per angle, the upper quartile of its views' far ends
     // (length_at); the longest angle's. Open, the free end stands in free
     // space; closed, a recessed leaf hides its ends behind the frame and a
@@ -1713,7 +1709,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
     for (int tier = own_scan ? 0 : 2; tier < 4 && length == 0.0; ++tier) {
       const bool closed_tier = tier == 1 || tier == 3;
       for (const Mode* m : taken_modes) {
-        const bool closed = std::abs(AngleDiff(m->heading, d.closed_heading_rad)) < options_.mode_tolerance_rad;
+        const bool closed = std::abs(AngleDiff(m->heading, closed_fit.heading)) < options_.mode_tolerance_rad;
         if (closed != closed_tier || m->swing) continue;
         Views which = kEvery;
         int views = m->leaf_views;
@@ -1730,15 +1726,15 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
         // transient (their neighbourhood holds the frame), so its dynamic
         // views stop short: it reaches on to the frame.
         if (closed && options_.closed_frame_search_m > 0 && l > 0) {
-          const double frame = FrameDistance(hinge, d.closed_heading_rad, l - 0.5 * grid_.resolution());
+          const double frame = FrameDistance(hinge, closed_fit.heading, l - 0.5 * grid_.resolution());
           if (frame > l) l = frame;
         }
         length = std::max(length, l);
       }
     }
     d.length_m = length > 0 ? std::clamp(length, options_.leaf_min_m, options_.leaf_max_m) : longest;
-    // Then the closed heading along the wall (the length's tiers above keep
-    // the fit's: which angle is closed, where its frame is), the door's range
+    // The closed heading along the wall (the length's tiers above keep the
+    // fit's: which angle is closed, where its frame is), the door's range
     // never past it; the swept one as observed.
     ClosedFit aligned = closed_fit;
     AlignClosedWithWall(hinge, ref, lo, hi, d.length_m, &aligned);
