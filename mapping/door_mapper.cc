@@ -180,6 +180,7 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
   }
   const int scan_index = stats_.scans++;
   hit_cells_begin_.resize(scan_index + 1, hit_cells_.size());
+  scan_origins_.resize(scan_index + 1);
   // Registration (second pass): the pose refined against where the first
   // pass's returns piled up.
   if (second_pass_ && !reference_hits_.empty()) {
@@ -196,6 +197,7 @@ void DoorMapper::AddScan(const Pose2& map_T_laser_in, const LaserScan& scan) {
     }
   }
   const Vec2 origin = map_T_laser.translation();
+  scan_origins_[scan_index] = origin;
   std::vector<Vec2> dynamic, returns;
   std::vector<int> dynamic_beams;
   std::vector<int> went_low;
@@ -483,6 +485,7 @@ void DoorMapper::StartSecondPass() {
   std::fill(crossed_scan_.begin(), crossed_scan_.end(), -1);  // (scans count from 0 again)
   hit_cells_.clear();
   hit_cells_begin_.clear();
+  scan_origins_.clear();
   std::fill(dyn_log_odds_.begin(), dyn_log_odds_.end(), 0.0f);
   std::fill(grid_log_odds_.begin(), grid_log_odds_.end(), 0.0f);
   std::fill(dyn_sum_x_.begin(), dyn_sum_x_.end(), 0.0f);
@@ -688,6 +691,32 @@ int DoorMapper::ScansHeldAlong(const Vec2& hinge, double heading, const std::vec
   if (held.empty()) return 0;
   std::nth_element(held.begin(), held.begin() + held.size() / 2, held.end());
   return held[held.size() / 2];
+}
+
+int DoorMapper::ScansSeenThrough(const Vec2& hinge, double heading, double to, const std::vector<int>& scans) const {
+  const Vec2 u(std::cos(heading), std::sin(heading));
+  const double from = 0.15;
+  int seen = 0;
+  for (const int scan : scans) {
+    const Vec2& o = scan_origins_[scan];
+    const double side = Cross(u, o - hinge);
+    const size_t next = static_cast<size_t>(scan) + 1;
+    const size_t last = next < hit_cells_begin_.size() ? hit_cells_begin_[next] : hit_cells_.size();
+    for (size_t k = hit_cells_begin_[scan]; k < last; ++k) {
+      const int i = hit_cells_[k];
+      const Vec2 e = grid_.CellToWorld({i % grid_.width(), i / grid_.width()});
+      const double past = Cross(u, e - hinge);
+      // The return lies beyond the line, on the far side from the laser,
+      // and its beam crossed the line between from and to.
+      if (side * past >= 0 || std::abs(past) < options_.moved_seen_past_m) continue;
+      const double t = (o + (e - o) * (side / (side - past)) - hinge).dot(u);
+      if (t >= from && t <= to) {
+        ++seen;
+        break;
+      }
+    }
+  }
+  return seen;
 }
 
 bool DoorMapper::EndsInView(const LeafCandidate& o, bool dynamic, const Vec2& near_end, const Vec2& far_end) const {
@@ -1357,7 +1386,29 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
           modes.front().dynamic < options_.min_dynamic_observations && modes.front().free_held_free == 0;
       // (Dynamic polygon edges do not count for that: MapperOptions::dynamic_edge_min_fraction.)
       const int lined = modes.front().dynamic - modes.front().dynamic_edges;
-      if (few_dynamic && !swung && lined < options_.min_dynamic_observations_after_long) return false;
+      // (Or the leaf seen at one angle, then at another, the place of one
+      // seen through while it stood at the other: MapperOptions::
+      // moved_min_views.)
+      auto moved = [&]() {
+        if (options_.moved_min_views <= 0) return false;
+        const Mode& f = modes.front();
+        return std::any_of(modes.begin() + 1, modes.end(), [&](const Mode& o) {
+          if (f.scans.empty() || o.scans.empty()) return false;
+          const Mode& a = f.scans.back() < o.scans.front() ? f : o;  // the earlier
+          const Mode& b = &a == &f ? o : f;
+          const double diff = std::abs(AngleDiff(a.heading, b.heading));
+          auto seen_through = [&](const Mode& place, const Mode& at) {
+            double reach = 0;  // the place's longest view
+            for (const AtHinge* v : place.members) reach = std::max(reach, v->far_m);
+            return ScansSeenThrough(centre, place.heading, reach - 0.1, at.scans) >=
+                   options_.moved_seen_through_fraction * static_cast<double>(at.scans.size());
+          };
+          return a.scans.back() < b.scans.front() && diff >= options_.min_angle_diff_rad &&
+                 diff <= options_.max_rotation_rad && std::min(a.leaf_views, b.leaf_views) >= options_.moved_min_views &&
+                 (seen_through(a, b) || seen_through(b, a));
+        });
+      };
+      if (few_dynamic && !swung && lined < options_.min_dynamic_observations_after_long && !moved()) return false;
       ref = modes.front().heading;
       taken_modes.clear();
       // Seen together: in more than max_shared_scans of the rarer one's scans.

@@ -435,6 +435,20 @@ struct MapperOptions {
   // seen in 3 and 1 scans.
   int min_dynamic_observations_after_long = 2;
   int long_seen_scans = 10;
+  // Or none, when the leaf was seen at one angle and then at another, each
+  // in at least moved_min_views leaf views, the first angle's scans all
+  // before the second's, and the place of one seen through (a beam crossed
+  // its line 0.15 m from the hinge to 0.1 m short of its longest view there
+  // and returned at least moved_seen_past_m beyond it) in at least
+  // moved_seen_through_fraction of the other's scans: a wall is not seen
+  // through. A leaf closed flush, then swung into a room never seen (or
+  // the other way round) is static at both angles, in cells never seen
+  // free: random-547's r1 (closed in 66 scans, then 0.45 rad open in 27)
+  // and random-540's r3 (21 scans, then 1.55 rad open in 52) had one
+  // dynamic view each and were missed (0: off).
+  int moved_min_views = 10;
+  double moved_seen_through_fraction = 0.5;
+  double moved_seen_past_m = 0.15;
   // The hinge is fitted to every line of the door's angles; at an angle
   // whose static lines' mean direction differs from its dynamic lines' by
   // more than max_static_dynamic_angle_rad (when it has at least
@@ -768,6 +782,10 @@ class DoorMapper {
   // Over the same cells, the median of how many of scans had a return in
   // the cell (MapperOptions::held_cells_min_fraction).
   int ScansHeldAlong(const Vec2& hinge, double heading, const std::vector<int>& scans) const;
+  // How many of scans had a beam that crossed that line 0.15 m to `to` from
+  // the hinge and returned MapperOptions::moved_seen_past_m or more beyond
+  // it: the place seen through.
+  int ScansSeenThrough(const Vec2& hinge, double heading, double to, const std::vector<int>& scans) const;
   // Whether an occupied cell lies within MapperOptions::wall_search_cells of p.
   bool NearOccupied(const Vec2& p) const;
   bool LiesOnWall(const LeafCandidate& c) const;
@@ -792,9 +810,11 @@ class DoorMapper {
   std::vector<uint16_t> surface_hits_;
   std::vector<Vec2> ends_;  // AddScan's scratch: the scan's end points, by beam
   // Each scan's returns by the cell they marked, static or dynamic: scan k's
-  // from hit_cells_begin_[k] to the next scan's (ScansHeldAlong reads them).
+  // from hit_cells_begin_[k] to the next scan's (ScansHeldAlong and
+  // ScansSeenThrough read them).
   std::vector<int> hit_cells_;
   std::vector<size_t> hit_cells_begin_;
+  std::vector<Vec2> scan_origins_;  // each scan's laser position (ScansSeenThrough)
   std::vector<uint32_t> crossings_;     // beams that crossed the cell (misses)
   std::vector<int> crossed_scan_;       // the last scan one did (-1: none)
   // The same for the dynamic measurements in transient cells: their own

@@ -826,6 +826,7 @@ TEST(DoorMapperTest, ADoorSeenClosedFromAfarAndThenOpenIsFoundFromItsFreedCells)
   ExpectEveryTarget(w.eval);
   MapperOptions without;
   without.dynamic_freed = false;
+  without.moved_min_views = 0;  // (seen closed, then open, and seen through: that finds it too)
   const MappedWorld lost = MapRandomWorld(59, without);
   EXPECT_EQ(lost.eval.missed, 1);
   EXPECT_GT(lost.eval.spurious_occupied_fraction, 0.01);  // its leaf stays a wall
@@ -1110,6 +1111,22 @@ TEST(DoorMapperTest, TheClosedHeadingRunsAlongTheWallTheLeafClosesInto) {
     EXPECT_EQ(w.map.doors[k].hinge, off.map.doors[k].hinge) << k;
     EXPECT_EQ(w.map.doors[k].length_m, off.map.doors[k].length_m) << k;
   }
+}
+
+TEST(DoorMapperTest, ALeafSeenAtOneAngleThenAnotherAndSeenThroughIsADoor) {
+  // random-547's r1 stood closed flush, then swung 0.45 rad open into a
+  // room never seen: static in both, its closed line in 66 scans, its open
+  // one in 27 after them, one dynamic view. Its closed place was seen
+  // through while it stood open (beams crossed that line and returned
+  // beyond it); a wall is not.
+  const MappedWorld w = MapRandomWorld(547);
+  ExpectEveryTarget(w.eval);
+  EXPECT_TRUE(RowOf(w.eval, "r1").detectable);
+  MapperOptions dynamic_only;
+  dynamic_only.moved_min_views = 0;
+  const MappingEvaluation off = MapRandomWorld(547, dynamic_only).eval;
+  EXPECT_TRUE(RowOf(off, "r1").found.empty());
+  EXPECT_GT(off.spurious_occupied_fraction, 0.02);  // its open leaf left in the grid
 }
 
 TEST(DoorMapperTest, TheOpenExtremeIsCutOutWiderAndNoWallCellWithIt) {
