@@ -666,7 +666,7 @@ bool DoorMapper::EndsInFree(const Vec2& near_end, const Vec2& far_end) const {
 std::vector<int> DoorMapper::CellsAlong(const Vec2& hinge, double heading) const {
   const Vec2 u(std::cos(heading), std::sin(heading));
   std::vector<int> cells;
-  for (double s = 0.15; s <= options_.leaf_min_m - 0.05 + 1e-9; s += grid_.resolution()) {
+  for (double s = kAlongFromHingeM; s <= options_.leaf_min_m - 0.05 + 1e-9; s += grid_.resolution()) {
     const CellIndex c = grid_.WorldToCell(hinge + s * u);
     if (grid_.InBounds(c)) cells.push_back(grid_.Index(c));
   }
@@ -678,14 +678,19 @@ int DoorMapper::EverFreeCellsAlong(const Vec2& hinge, double heading) const {
   return static_cast<int>(std::count_if(cells.begin(), cells.end(), [&](int i) { return flags_[i] & kEverLow; }));
 }
 
+DoorMapper::ScanHits DoorMapper::HitsOf(int scan) const {
+  const size_t next = static_cast<size_t>(scan) + 1;
+  const auto begin = hit_cells_.begin() + hit_cells_begin_[scan];
+  const auto end = next < hit_cells_begin_.size() ? hit_cells_.begin() + hit_cells_begin_[next] : hit_cells_.end();
+  return {begin, end};
+}
+
 int DoorMapper::ScansHeldAlong(const Vec2& hinge, double heading, const std::vector<int>& scans) const {
   std::vector<int> held;
   for (const int i : CellsAlong(hinge, heading)) {
     held.push_back(static_cast<int>(std::count_if(scans.begin(), scans.end(), [&](int scan) {
-      const size_t next = static_cast<size_t>(scan) + 1;
-      const auto from = hit_cells_.begin() + hit_cells_begin_[scan];
-      const auto to = next < hit_cells_begin_.size() ? hit_cells_.begin() + hit_cells_begin_[next] : hit_cells_.end();
-      return std::find(from, to, i) != to;
+      const ScanHits hits = HitsOf(scan);
+      return std::find(hits.begin, hits.end, i) != hits.end;
     })));
   }
   if (held.empty()) return 0;
@@ -695,22 +700,20 @@ int DoorMapper::ScansHeldAlong(const Vec2& hinge, double heading, const std::vec
 
 int DoorMapper::ScansSeenThrough(const Vec2& hinge, double heading, double to, const std::vector<int>& scans) const {
   const Vec2 u(std::cos(heading), std::sin(heading));
-  const double from = 0.15;
   int seen = 0;
   for (const int scan : scans) {
     const Vec2& o = scan_origins_[scan];
     const double side = Cross(u, o - hinge);
-    const size_t next = static_cast<size_t>(scan) + 1;
-    const size_t last = next < hit_cells_begin_.size() ? hit_cells_begin_[next] : hit_cells_.size();
-    for (size_t k = hit_cells_begin_[scan]; k < last; ++k) {
-      const int i = hit_cells_[k];
+    const ScanHits hits = HitsOf(scan);
+    for (auto k = hits.begin; k != hits.end; ++k) {
+      const int i = *k;
       const Vec2 e = grid_.CellToWorld({i % grid_.width(), i / grid_.width()});
       const double past = Cross(u, e - hinge);
       // The return lies beyond the line, on the far side from the laser,
       // and its beam crossed the line between from and to.
       if (side * past >= 0 || std::abs(past) < options_.moved_seen_past_m) continue;
       const double t = (o + (e - o) * (side / (side - past)) - hinge).dot(u);
-      if (t >= from && t <= to) {
+      if (t >= kAlongFromHingeM && t <= to) {
         ++seen;
         break;
       }
@@ -1443,6 +1446,12 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
           *h = std::max(*h, rel);
         }
       };
+      // (Less MapperOptions::angle_span_tolerance_rad when every angle of the
+      // set is a mean of views: a swing's farthest view is one view.)
+      auto min_span = [&](const std::vector<const Mode*>& set) {
+        const bool swing_in = std::find(set.begin(), set.end(), &swing) != set.end();
+        return options_.min_angle_diff_rad - (swing_in ? 0.0 : options_.angle_span_tolerance_rad);
+      };
       // Whether a set of angles is min_angle_diff_rad wide over the first and
       // those seen in more than one view (MapperOptions::min_angle_views; or
       // a freed line that was free, held the leaf and was free again).
@@ -1456,7 +1465,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
         }
         double l, h;
         range_of(counted, &l, &h);
-        return h - l >= options_.min_angle_diff_rad;
+        return h - l >= min_span(counted);
       };
       // Seen together with an angle taken before it, a static angle is left
       // out; but the taken one may be the structure and it the leaf. Of the
@@ -1547,7 +1556,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
         }
       }
       span = hi - lo;
-      if (span < options_.min_angle_diff_rad) return false;
+      if (span < min_span(taken_modes)) return false;
       // The two angles apart: seen in more than one view each (or a freed
       // line that was free, held the leaf and was free again).
       if (!reaches_apart(taken_modes)) return false;
@@ -1753,12 +1762,16 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
     //    (free_past_in_own_scan);
     // 1. the closed angle, seen as a leaf there (min_length_observations
     //    dynamic views; a flush one's polygon edges run on into the wall);
+    //    also, the longer taken, after tier 0 gave a length from an angle
+    //    seen to its end in few views (MapperOptions::closed_check_seen_to_end);
     // 2. the open angles' views that end in free space;
     // 3. the closed angle.
     double length = 0.0;
     const bool own_scan = options_.free_past_in_own_scan;
-    for (int tier = own_scan ? 0 : 2; tier < 4 && length == 0.0; ++tier) {
+    bool few_seen_to_end = false;  // a length of tier 0 from such an angle
+    for (int tier = own_scan ? 0 : 2; tier < 4 && (length == 0.0 || (tier == 1 && few_seen_to_end)); ++tier) {
       const bool closed_tier = tier == 1 || tier == 3;
+      const bool checking = length > 0;  // tier 1 read after tier 0's length
       for (const Mode* m : taken_modes) {
         const bool closed = std::abs(AngleDiff(m->heading, closed_fit.heading)) < options_.mode_tolerance_rad;
         if (closed != closed_tier || m->swing) continue;
@@ -1775,11 +1788,14 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
         double l = length_at(*m, which);
         // Closed, the leaf's last cells before the frame never turn
         // transient (their neighbourhood holds the frame), so its dynamic
-        // views stop short: it reaches on to the frame.
-        if (closed && options_.closed_frame_search_m > 0 && l > 0) {
+        // views stop short: it reaches on to the frame. (Not when it only
+        // checks an open angle's length: the search can run past a frame
+        // pose noise once saw free.)
+        if (closed && options_.closed_frame_search_m > 0 && l > 0 && !checking) {
           const double frame = FrameDistance(hinge, closed_fit.heading, l - 0.5 * grid_.resolution());
           if (frame > l) l = frame;
         }
+        if (tier == 0 && l > 0 && m->seen_to_end < options_.closed_check_seen_to_end) few_seen_to_end = true;
         length = std::max(length, l);
       }
     }

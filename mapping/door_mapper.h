@@ -199,6 +199,16 @@ struct MapperOptions {
   // times must not widen the range, so the bound is kept below).
   double min_angle_diff_rad = 0.35;
   double max_rotation_rad = 2.6;
+  // A door's angles are each the mean heading of their views, and with pose
+  // noise they can read a little closer together than the leaf stood: the
+  // angles a door takes need only be min_angle_diff_rad less this apart
+  // (ExtractDoors' span and reaches_apart), unless one of them is a swing's
+  // farthest view (one view, not a mean: random-560's r3, seen swinging to
+  // 0.16 rad, took a view at 0.343-0.349 and was found in 5 more runs, 4 of
+  // them with the hinge 4-13 cm off). random-551's r2 opened 0.353 rad from
+  // closed, and with draw 2 its angles read 0.3497 apart: the door was
+  // missed and its open leaf left in the grid. 0: off.
+  double angle_span_tolerance_rad = 0.02;
   // Observations at one hinge whose headings lie this close form one angle
   // (one "mode"); a mode of scan segments needs this many of them.
   double mode_tolerance_rad = 0.1;
@@ -521,6 +531,17 @@ struct MapperOptions {
   // enter: a view and its beams are of one scan. false: the grid's cells
   // at the end of the log only.
   bool free_past_in_own_scan = true;
+  // When the length comes from an open angle fewer of whose views than this
+  // were seen to their end, the closed angle seen as a leaf is read too (its
+  // views alone, not on to the frame), and the longer length taken (0:
+  // off). A leaf seen open in a few views from where its far part is
+  // hidden reads short: random-515's r2 (1.0 m) turned 30 deg, its open
+  // angle gave 0.56-0.72 m with draws 1-3 (draw 2: 9 views that end in
+  // free space, 2 of them seen to their end); its closed angle (38 dynamic
+  // views) 0.95-1.00 m. The frame search is left out here: pose noise can
+  // let a few beams through the frame's first cell, and the search then
+  // runs on past it (random-420's r3 (1.0 m), draw 1: 0.976 m on to 1.056).
+  int closed_check_seen_to_end = 5;
   // A length read from the closed angle (no open angle seen often enough)
   // reaches on to the frame: the cells past the views' far end that were
   // ever seen free, up to closed_frame_search_m beyond it (0: off). The
@@ -774,7 +795,10 @@ class DoorMapper {
   // Whether an observation's far end is the leaf's: MapperOptions::
   // length_from_free_ends and free_past_in_own_scan.
   bool EndsInView(const LeafCandidate& o, bool dynamic, const Vec2& near_end, const Vec2& far_end) const;
-  // The grid's cells on the line from hinge at heading, 0.15 m to
+  // Where CellsAlong and ScansSeenThrough start on a door's line: past the
+  // hinge's own cells.
+  static constexpr double kAlongFromHingeM = 0.15;
+  // The grid's cells on the line from hinge at heading, kAlongFromHingeM to
   // leaf_min_m - 0.05 m out (those in bounds).
   std::vector<int> CellsAlong(const Vec2& hinge, double heading) const;
   // Of those cells, how many were once seen free (kEverLow).
@@ -782,10 +806,15 @@ class DoorMapper {
   // Over the same cells, the median of how many of scans had a return in
   // the cell (MapperOptions::held_cells_min_fraction).
   int ScansHeldAlong(const Vec2& hinge, double heading, const std::vector<int>& scans) const;
-  // How many of scans had a beam that crossed that line 0.15 m to `to` from
-  // the hinge and returned MapperOptions::moved_seen_past_m or more beyond
-  // it: the place seen through.
+  // How many of scans had a beam that crossed that line kAlongFromHingeM to
+  // `to` from the hinge and returned MapperOptions::moved_seen_past_m or
+  // more beyond it: the place seen through.
   int ScansSeenThrough(const Vec2& hinge, double heading, double to, const std::vector<int>& scans) const;
+  // Scan `scan`'s return cells in hit_cells_.
+  struct ScanHits {
+    std::vector<int>::const_iterator begin, end;
+  };
+  ScanHits HitsOf(int scan) const;
   // Whether an occupied cell lies within MapperOptions::wall_search_cells of p.
   bool NearOccupied(const Vec2& p) const;
   bool LiesOnWall(const LeafCandidate& c) const;

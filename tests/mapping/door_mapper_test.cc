@@ -685,6 +685,9 @@ TEST(DoorMapperTest, AHypothesisItsObservationsDoNotMeetAtMakesNoDoor) {
   EXPECT_EQ(w.eval.missed, 0);
   MapperOptions keep = WithPoseNoise();
   keep.drop_far_fits = false;
+  // (With angle_span_tolerance_rad, random-139 shows no false door with the
+  // rule off either; the rule is checked as it was made, without it.)
+  keep.angle_span_tolerance_rad = 0.0;
   EXPECT_EQ(MapRandomWorld(139, keep).eval.false_doors, 1);
 }
 
@@ -732,12 +735,15 @@ TEST(DoorMapperTest, ALeafWhoseDynamicViewsStopShortIsAsLongAsItsStaticViewsPast
   EXPECT_GT(RowOf(MapRandomWorld(466, off3, 10).eval, "r5").length_error_m, 0.15);
   // Not a few stray long views: random-420's r2 turned 45 deg with draw 2
   // has 6 static views past its dynamic ones, at 0.76-1.21 m, which made it
-  // 0.31 m too long (it is 5.4 cm off with them left out).
+  // 0.31 m too long (it is 5.4 cm off with them left out, 1.8 cm with
+  // angle_span_tolerance_rad, which takes another of its angles; the rule
+  // is checked without that).
   MapperOptions draw2 = WithPoseNoise();
   draw2.seed = 2;
-  EXPECT_LT(RowOf(MapRandomWorld(420, draw2, 45).eval, "r2").length_error_m, 0.06);
+  EXPECT_LT(RowOf(MapRandomWorld(420, draw2, 45).eval, "r2").length_error_m, 0.05);
   MapperOptions any_spread = draw2;
   any_spread.static_past_spread_m = 1.0;
+  any_spread.angle_span_tolerance_rad = 0.0;
   EXPECT_GT(RowOf(MapRandomWorld(420, any_spread, 45).eval, "r2").length_error_m, 0.25);
 }
 
@@ -869,6 +875,51 @@ TEST(DoorMapperTest, ALeafMeasuredOnlyClosedReachesOnToItsFrame) {
   MapperOptions views_only;
   views_only.closed_frame_search_m = 0.0;
   EXPECT_GT(WorstError(MapRandomWorld(82, views_only).eval, &DoorRow::length_error_m), 0.05);
+}
+
+TEST(DoorMapperTest, AnOpenLeafSeenToItsEndInAFewViewsIsCheckedAgainstItsClosedAngle) {
+  // random-515's r2 (1.0 m) turned 30 deg, draw 2: its open angle's views
+  // that end in free space, 2 of them seen to their end, stop 0.56 m out;
+  // the closed angle, seen as a leaf in 38 dynamic views, reaches 0.985 m.
+  MapperOptions draw2 = WithPoseNoise();
+  draw2.seed = 2;
+  ExpectFoundWithinFiveCentimetres(MapRandomWorld(515, draw2, 30).eval, "r2");
+  MapperOptions open_only = draw2;
+  open_only.closed_check_seen_to_end = 0;
+  EXPECT_GT(RowOf(MapRandomWorld(515, open_only, 30).eval, "r2").length_error_m, 0.3);
+  // The check reads the closed angle's views alone, not on to the frame:
+  // random-420's r3 (draw 1), whose frame's first cell pose noise once saw
+  // free, came out 5.6 cm long that way.
+  MapperOptions draw1 = WithPoseNoise();
+  draw1.seed = 1;
+  ExpectFoundWithinFiveCentimetres(MapRandomWorld(420, draw1).eval, "r3");
+}
+
+TEST(DoorMapperTest, ADoorOpenedJustPastTheDistinguishableAngleIsFoundWithPoseNoise) {
+  // random-551's r2 stood closed, then opened 0.353 rad, just past
+  // min_angle_diff_rad (0.35): detectable. With draw 2 its two angles read
+  // 0.3497 rad apart; taken at min_angle_diff_rad exactly, the door was
+  // missed and its open leaf stayed in the grid (1.76 % spurious).
+  MapperOptions draw2 = WithPoseNoise();
+  draw2.seed = 2;
+  const MappedWorld w = MapRandomWorld(551, draw2);
+  ExpectFoundWithinFiveCentimetres(w.eval, "r2");
+  EXPECT_EQ(w.eval.false_doors, 0);
+  EXPECT_LE(w.eval.spurious_occupied_fraction, 0.01);
+  MapperOptions exact = draw2;
+  exact.angle_span_tolerance_rad = 0.0;
+  const MappedWorld missed = MapRandomWorld(551, exact);
+  EXPECT_TRUE(RowOf(missed.eval, "r2").found.empty());
+  EXPECT_GT(missed.eval.spurious_occupied_fraction, 0.01);
+  // A swing's farthest view is one view, not a mean: no tolerance there.
+  // random-560's r3 (draw 3) was seen swinging to 0.16 rad (not detectable)
+  // with one view at 0.35; with the tolerance for it too, a door came out
+  // there with its hinge 0.13 m off.
+  MapperOptions draw3 = WithPoseNoise();
+  draw3.seed = 3;
+  const DoorRow swung = RowOf(MapRandomWorld(560, draw3).eval, "r3");
+  EXPECT_FALSE(swung.detectable);
+  if (!swung.found.empty()) EXPECT_LE(swung.hinge_error_m, 0.05);
 }
 
 TEST(DoorMapperTest, PolygonEdgesAcrossTheWallFaceDoNotPlaceTheHinge) {
