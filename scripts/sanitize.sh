@@ -1,7 +1,12 @@
 #!/usr/bin/env bash
 # Builds doornav with AddressSanitizer + UndefinedBehaviorSanitizer into
-# build-asan/ and runs the whole test suite there (the browser test drives the
+# build-asan/ and runs the test suite there (the browser test drives the
 # sanitized `doornav serve`). Any report fails the run. CI runs this.
+# The two random-world sweeps (ctest label "sweep": bench/mapping_worlds.py
+# on 18 worlds) are left out: they check how many doors are found, which
+# the Release pass does, and the mapper's code they run is run here by
+# mapping_test's 67 tests on the same kind of worlds. Sanitized, they ran
+# 111 and 97 s, the two longest tests of the pass.
 # Usage: scripts/sanitize.sh [ctest args]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -19,4 +24,4 @@ export UBSAN_OPTIONS=print_stacktrace=1
 # ASan's quarantine keeps freed memory resident: the load test's RSS bound
 # means nothing here (it still runs, for memory errors under load).
 export DOORNAV_LOAD_RSS_GROWTH_MIB=4096
-ctest --test-dir build-asan --output-on-failure "$@"
+ctest --test-dir build-asan --output-on-failure --label-exclude sweep "$@"

@@ -52,12 +52,15 @@ doornav_test(mapping_test SOURCES mapping/door_mapper_test.cc LIBS doornav_mappi
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME mapping_random_worlds COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/mapping_worlds.py
   --doornav $<TARGET_FILE:doornav> --seeds 1-12 --max-spurious 0.01 --check)
-set_tests_properties(mapping_random_worlds PROPERTIES TIMEOUT 600)
+# (Label "sweep": figures of found doors, not memory checks; the ASan pass,
+# scripts/sanitize.sh, leaves them out. COST: the longest tests, started
+# first, so the suite does not end on one of them with the other core idle.)
+set_tests_properties(mapping_random_worlds PROPERTIES TIMEOUT 600 LABELS sweep COST 1000)
 # The same targets on buildings turned 30 deg (walls off the grid's axes),
 # with and without pose noise (the spurious fraction is checked without).
 add_test(NAME mapping_rotated_worlds COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/mapping_worlds.py
   --doornav $<TARGET_FILE:doornav> --seeds 401-406 --rotate 30 --noise --max-spurious 0.01 --check)
-set_tests_properties(mapping_rotated_worlds PROPERTIES TIMEOUT 300)
+set_tests_properties(mapping_rotated_worlds PROPERTIES TIMEOUT 300 LABELS sweep COST 900)
 
 # The server's contracts checked by the real tools (promtool, swagger-cli).
 add_test(NAME server_contracts COMMAND bash ${PROJECT_SOURCE_DIR}/tests/server/contract_test.sh
