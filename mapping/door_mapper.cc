@@ -698,6 +698,19 @@ int DoorMapper::ScansHeldAlong(const Vec2& hinge, double heading, const std::vec
   return held[held.size() / 2];
 }
 
+int DoorMapper::ScansWithReturnsAlong(const Vec2& hinge, double heading, const std::vector<int>& scans) const {
+  const Vec2 u(std::cos(heading), std::sin(heading));
+  const double to = options_.leaf_min_m - 0.05;
+  return static_cast<int>(std::count_if(scans.begin(), scans.end(), [&](int scan) {
+    const ScanHits hits = HitsOf(scan);
+    return std::any_of(hits.begin, hits.end, [&](int i) {
+      const Vec2 e = grid_.CellToWorld({i % grid_.width(), i / grid_.width()}) - hinge;
+      const double t = e.dot(u);
+      return t >= kAlongFromHingeM && t <= to && std::abs(Cross(u, e)) <= options_.wall_edge_return_distance_m;
+    });
+  }));
+}
+
 int DoorMapper::ScansSeenThrough(const Vec2& hinge, double heading, double to, const std::vector<int>& scans) const {
   const Vec2 u(std::cos(heading), std::sin(heading));
   int seen = 0;
@@ -986,6 +999,10 @@ struct Mode {
   int free_ended = 0;  // leaf views that end in free space
   int seen_to_end = 0;  // of them, seen free there in their own scan
   bool ever_free = false;  // cells along it were once seen free (DoorMapper::EverFreeCellsAlong)
+  // Wall edges only, few of whose scans had a return on the leaf's line: a
+  // polygon edge across an open doorway (MapperOptions::
+  // wall_edge_min_return_fraction). An angle, but it places no hinge.
+  bool across_doorway = false;
   int ever_free_cells = 0;  // how many of those counted
   // The leaf seen swinging there (MapperOptions::swing_min_views): its views
   // are mid-swing, each at its own heading, and give no length.
@@ -1327,6 +1344,9 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
         m.ever_free_cells = options_.rank_ever_free_first ? EverFreeCellsAlong(centre, m.heading) : 0;
         std::sort(m.scans.begin(), m.scans.end());
         m.scans.erase(std::unique(m.scans.begin(), m.scans.end()), m.scans.end());
+        m.across_doorway = m.leaf_views == 0 && options_.wall_edge_min_return_fraction > 0 &&
+                           ScansWithReturnsAlong(centre, m.heading, m.scans) <
+                               options_.wall_edge_min_return_fraction * static_cast<double>(m.scans.size());
       }
       // Once seen free: min_ever_free_cells, and ever_free_fraction of the
       // most of any angle here (MapperOptions::ever_free_fraction).
@@ -1627,6 +1647,7 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
           // view a few centimetres off moves it far: random-87's r4, draw 1,
           // 9.5 cm.)
           auto used = [&](const AtHinge* a) {
+            if (m->across_doorway) return false;
             if (dynamic_only && (!a->dynamic || a->ends_on_wall)) return false;
             if (!with_far_faces && far_face(a)) return false;
             return !m->swing || std::abs(AngleDiff(a->heading, ref)) >= options_.min_angle_diff_rad;
@@ -1656,6 +1677,9 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
         } else if (options_.drop_far_fits) {
           return false;
         }
+      } else if (std::any_of(taken_modes.begin(), taken_modes.end(), [](const Mode* m) { return m->across_doorway; })) {
+        // (The hypothesis there stood on such edges' line.)
+        return false;
       }
       return true;
     };

@@ -169,6 +169,27 @@ struct MapperOptions {
   // scans, was taken for its closed angle turned 30 deg with draw 2: hinge
   // 10 cm off.) 0: always min_wall_edge_scans.
   int few_wall_edges_min_dynamic = 10;
+  // An angle seen only as wall edges places the hinge only when at least
+  // this fraction of its scans had a return on the leaf's line there
+  // (within wall_edge_return_distance_m of it, 0.15 m to leaf_min_m - 0.05
+  // m from the hinge: ScansWithReturnsAlong); when the rest cannot place
+  // it, no door. Seen from far along a wall, the polygon runs straight
+  // across an open doorway: the returns of its near frame and far jamb lie
+  // closer than the extractor's gap there (LineExtractionOptions::
+  // gap_factor, 1 m at 10 m range), and the edge through the hinge looks
+  // like a closed flush leaf, though no beam returned from the doorway. It
+  // runs along the doorway's line, so it is kept as the door's angle
+  // (random-414's r3, never seen closed, is found with it), but along the
+  // wall's face, not its centre line: random-527's r6 (seen at -0.54..-0.41
+  // rad, not detectable) and random-535's r3 (0.94..1.16), their leaves
+  // seen at one angle, were hinged where the leaf's line crosses that face,
+  // 7-15 cm off (3-25 scans, none with a return there). A closed leaf seen
+  // only from far has few: random-514's r4, closed in 67 scans, 3 of them
+  // with a return there (a first form, 10 % and the line's own cells, put
+  // its hinge 8-12 cm off in 2 runs and made a false door in one). 0: off.
+  double wall_edge_min_return_fraction = 0.02;
+  // (A closed leaf's face lies half a board off the hinge's line.)
+  double wall_edge_return_distance_m = 0.05;
   // A leaf-length polygon edge at the hinge that is a piece of a wall (the
   // wall runs on past its far end: no leaf view) counts as a wall edge
   // through the hinge. A closed flush leaf is such a piece: random-262's r3
@@ -806,6 +827,10 @@ class DoorMapper {
   // Over the same cells, the median of how many of scans had a return in
   // the cell (MapperOptions::held_cells_min_fraction).
   int ScansHeldAlong(const Vec2& hinge, double heading, const std::vector<int>& scans) const;
+  // How many of scans had a return within MapperOptions::
+  // wall_edge_return_distance_m of that line, kAlongFromHingeM to
+  // leaf_min_m - 0.05 m out (MapperOptions::wall_edge_min_return_fraction).
+  int ScansWithReturnsAlong(const Vec2& hinge, double heading, const std::vector<int>& scans) const;
   // How many of scans had a beam that crossed that line kAlongFromHingeM to
   // `to` from the hinge and returned MapperOptions::moved_seen_past_m or
   // more beyond it: the place seen through.

@@ -543,6 +543,32 @@ TEST(DoorMapperTest, AClosedFlushLeafSeenInAFewScansIsAnAngleBesideOneThatMovedM
   ExpectFoundWithinFiveCentimetres(MapRandomWorld(389, draw2).eval, "r2");
 }
 
+TEST(DoorMapperTest, WallEdgesAcrossAnOpenDoorwayAreNoClosedLeaf) {
+  // random-527's r6 stood at -1.34 rad, then at -0.41 (seen -0.54..-0.41:
+  // not detectable). Seen from far along the corridor while it stood open,
+  // the scans' polygon ran straight across its doorway, near frame to far
+  // jamb: wall edges through the hinge in 25 scans, none of which had a
+  // return in the doorway. They run along the corridor's face of the wall:
+  // as the closed angle, they placed the hinge where the leaf's line (its
+  // one angle) crosses that face, 15 cm off.
+  const MappedWorld w = MapRandomWorld(527);
+  const DoorRow r6 = RowOf(w.eval, "r6");
+  EXPECT_FALSE(r6.detectable);
+  EXPECT_TRUE(r6.found.empty());
+  ExpectEveryTarget(w.eval);
+  MapperOptions off;
+  off.wall_edge_min_return_fraction = 0.0;
+  EXPECT_GT(RowOf(MapRandomWorld(527, off).eval, "r6").hinge_error_m, 0.1);
+  // random-535's r3, never closed (seen 0.94..1.16 rad), with draw 3: 3
+  // such edges, 2.2 rad from its open angle, the hinge 11 cm off (17 of
+  // them, 7 cm, with no noise).
+  MapperOptions draw3 = WithPoseNoise();
+  draw3.seed = 3;
+  const MappedWorld noisy = MapRandomWorld(535, draw3);
+  EXPECT_TRUE(RowOf(noisy.eval, "r3").found.empty());
+  ExpectEveryTarget(noisy.eval);
+}
+
 TEST(DoorMapperTest, TheWallBehindAHingeIsNoClosedFlushLeafForAHypothesis) {
   // random-470's r6 turned 45 deg is seen at one angle only (not
   // detectable). With pose noise (draw 1) its dynamic lines meet the wall
@@ -585,6 +611,9 @@ TEST(DoorMapperTest, TheWallsFarFaceThroughTheHingeDoesNotPlaceIt) {
   ExpectEveryTarget(w.eval);
   MapperOptions every_face;
   every_face.fit_far_faces = true;
+  // (Those edges also run across its open doorway, no return there:
+  // wall_edge_min_return_fraction keeps them out of the fit as well.)
+  every_face.wall_edge_min_return_fraction = 0.0;
   const DoorRow pulled = RowOf(MapRandomWorld(414, every_face).eval, "r3");
   ASSERT_FALSE(pulled.found.empty());
   EXPECT_GT(pulled.hinge_error_m, 0.06);
@@ -919,7 +948,9 @@ TEST(DoorMapperTest, ADoorOpenedJustPastTheDistinguishableAngleIsFoundWithPoseNo
   draw3.seed = 3;
   const DoorRow swung = RowOf(MapRandomWorld(560, draw3).eval, "r3");
   EXPECT_FALSE(swung.detectable);
-  if (!swung.found.empty()) EXPECT_LE(swung.hinge_error_m, 0.05);
+  if (!swung.found.empty()) {
+    EXPECT_LE(swung.hinge_error_m, 0.05);
+  }
 }
 
 TEST(DoorMapperTest, PolygonEdgesAcrossTheWallFaceDoNotPlaceTheHinge) {
