@@ -5,7 +5,7 @@
 # The two random-world sweeps (ctest label "sweep": bench/mapping_worlds.py
 # on 18 worlds) are left out: they check how many doors are found, which
 # the Release pass does, and the mapper's code they run is run here by
-# mapping_test's 67 tests on the same kind of worlds. Sanitized, they ran
+# mapping_test's 68 tests on the same kind of worlds. Sanitized, they ran
 # 111 and 97 s, the two longest tests of the pass.
 # Usage: scripts/sanitize.sh [ctest args]
 set -euo pipefail
