@@ -666,7 +666,7 @@ bool DoorMapper::EndsInFree(const Vec2& near_end, const Vec2& far_end) const {
 std::vector<int> DoorMapper::CellsAlong(const Vec2& hinge, double heading) const {
   const Vec2 u(std::cos(heading), std::sin(heading));
   std::vector<int> cells;
-  for (double s = kAlongFromHingeM; s <= options_.leaf_min_m - 0.05 + 1e-9; s += grid_.resolution()) {
+  for (double s = kAlongFromHingeM; s <= AlongToM() + 1e-9; s += grid_.resolution()) {
     const CellIndex c = grid_.WorldToCell(hinge + s * u);
     if (grid_.InBounds(c)) cells.push_back(grid_.Index(c));
   }
@@ -677,6 +677,8 @@ int DoorMapper::EverFreeCellsAlong(const Vec2& hinge, double heading) const {
   const std::vector<int> cells = CellsAlong(hinge, heading);
   return static_cast<int>(std::count_if(cells.begin(), cells.end(), [&](int i) { return flags_[i] & kEverLow; }));
 }
+
+Vec2 DoorMapper::CellCentre(int i) const { return grid_.CellToWorld({i % grid_.width(), i / grid_.width()}); }
 
 DoorMapper::ScanHits DoorMapper::HitsOf(int scan) const {
   const size_t next = static_cast<size_t>(scan) + 1;
@@ -700,11 +702,11 @@ int DoorMapper::ScansHeldAlong(const Vec2& hinge, double heading, const std::vec
 
 int DoorMapper::ScansWithReturnsAlong(const Vec2& hinge, double heading, const std::vector<int>& scans) const {
   const Vec2 u(std::cos(heading), std::sin(heading));
-  const double to = options_.leaf_min_m - 0.05;
+  const double to = AlongToM();
   return static_cast<int>(std::count_if(scans.begin(), scans.end(), [&](int scan) {
     const ScanHits hits = HitsOf(scan);
     return std::any_of(hits.begin, hits.end, [&](int i) {
-      const Vec2 e = grid_.CellToWorld({i % grid_.width(), i / grid_.width()}) - hinge;
+      const Vec2 e = CellCentre(i) - hinge;
       const double t = e.dot(u);
       return t >= kAlongFromHingeM && t <= to && std::abs(Cross(u, e)) <= options_.wall_edge_return_distance_m;
     });
@@ -720,7 +722,7 @@ int DoorMapper::ScansSeenThrough(const Vec2& hinge, double heading, double to, c
     const ScanHits hits = HitsOf(scan);
     for (auto k = hits.begin; k != hits.end; ++k) {
       const int i = *k;
-      const Vec2 e = grid_.CellToWorld({i % grid_.width(), i / grid_.width()});
+      const Vec2 e = CellCentre(i);
       const double past = Cross(u, e - hinge);
       // The return lies beyond the line, on the far side from the laser,
       // and its beam crossed the line between from and to.
@@ -1001,7 +1003,8 @@ struct Mode {
   bool ever_free = false;  // cells along it were once seen free (DoorMapper::EverFreeCellsAlong)
   // Wall edges only, few of whose scans had a return on the leaf's line: a
   // polygon edge across an open doorway (MapperOptions::
-  // wall_edge_min_return_fraction). An angle, but it places no hinge.
+  // wall_edge_min_return_fraction; set for the angles taken). An angle, but
+  // it places no hinge.
   bool across_doorway = false;
   int ever_free_cells = 0;  // how many of those counted
   // The leaf seen swinging there (MapperOptions::swing_min_views): its views
@@ -1344,9 +1347,6 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
         m.ever_free_cells = options_.rank_ever_free_first ? EverFreeCellsAlong(centre, m.heading) : 0;
         std::sort(m.scans.begin(), m.scans.end());
         m.scans.erase(std::unique(m.scans.begin(), m.scans.end()), m.scans.end());
-        m.across_doorway = m.leaf_views == 0 && options_.wall_edge_min_return_fraction > 0 &&
-                           ScansWithReturnsAlong(centre, m.heading, m.scans) <
-                               options_.wall_edge_min_return_fraction * static_cast<double>(m.scans.size());
       }
       // Once seen free: min_ever_free_cells, and ever_free_fraction of the
       // most of any angle here (MapperOptions::ever_free_fraction).
@@ -1667,6 +1667,14 @@ std::vector<Door> DoorMapper::ExtractDoors(std::vector<std::pair<double, double>
         *fit = A.inverse() * rhs;
         return true;
       };
+      // Which angles taken are wall edges across a doorway (read by the fit
+      // only, so worked out for the angles taken only).
+      for (Mode& m : modes) {
+        const bool taken = std::find(taken_modes.begin(), taken_modes.end(), &m) != taken_modes.end();
+        m.across_doorway = taken && m.leaf_views == 0 && options_.wall_edge_min_return_fraction > 0 &&
+                           ScansWithReturnsAlong(centre, m.heading, m.scans) <
+                               options_.wall_edge_min_return_fraction * static_cast<double>(m.scans.size());
+      }
       hinge = centre;
       Vec2 fit;
       const bool near_faces_fit =

@@ -819,6 +819,9 @@ class DoorMapper {
   // Where CellsAlong and ScansSeenThrough start on a door's line: past the
   // hinge's own cells.
   static constexpr double kAlongFromHingeM = 0.15;
+  // And where CellsAlong and ScansWithReturnsAlong end: short of the
+  // shortest leaf's far end.
+  double AlongToM() const { return options_.leaf_min_m - 0.05; }
   // The grid's cells on the line from hinge at heading, kAlongFromHingeM to
   // leaf_min_m - 0.05 m out (those in bounds).
   std::vector<int> CellsAlong(const Vec2& hinge, double heading) const;
@@ -840,6 +843,8 @@ class DoorMapper {
     std::vector<int>::const_iterator begin, end;
   };
   ScanHits HitsOf(int scan) const;
+  // The world position of grid cell index i's centre.
+  Vec2 CellCentre(int i) const;
   // Whether an occupied cell lies within MapperOptions::wall_search_cells of p.
   bool NearOccupied(const Vec2& p) const;
   bool LiesOnWall(const LeafCandidate& c) const;
